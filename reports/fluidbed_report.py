@@ -1,0 +1,523 @@
+#!/usr/bin/python3
+"""fluidbed_report: the HTML validation report of a fluidbed results folder.
+
+    /usr/bin/python3 reports/fluidbed_report.py DIR [--out OUTDIR]
+
+Reads DIR/results.json (a `fluidbed verify` suite), DIR/cases/*/timeseries.csv,
+DIR/theory/*.json and, where present, DIR/trade/results.json, DIR/extremes/results.json and
+DIR/bench/*.json. Writes OUTDIR/report.html (self-contained: figures embedded as base64 PNG,
+inline CSS) and OUTDIR/report-figures/*.png; OUTDIR defaults to DIR. Reads result files only.
+Exit status: 0 on success, 2 when DIR holds no readable results.json.
+"""
+
+import argparse
+import base64
+import datetime
+import html
+import os
+import sys
+
+sys.dont_write_bytecode = True  # keep the source tree clean of __pycache__
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import report_data as rd  # noqa: E402
+import report_figures as rf  # noqa: E402
+
+EXIT_BAD_INPUT = 2
+
+CSS = """
+body { font-family: sans-serif; max-width: 1200px; margin: 1em auto; padding: 0 1em;
+       color: #222; line-height: 1.35; }
+h1 { border-bottom: 2px solid #444; }
+h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
+table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0 1em; }
+th, td { border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }
+th { background: #eee; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+tr.pass td.verdict { background: #c8e6c9; }
+tr.regression td.verdict { background: #ef9a9a; font-weight: bold; }
+tr.expected-fail td.verdict { background: #ffe0b2; }
+tr.improvement td.verdict { background: #bbdefb; font-weight: bold; }
+tr.stable-accurate td.outcome { background: #c8e6c9; }
+tr.refused td.outcome { background: #bbdefb; }
+tr.stopped td.outcome { background: #ffe0b2; }
+tr.unstable-undetected td.outcome { background: #ef5350; color: white; font-weight: bold; }
+tr.highlight td { background: #ffcdd2; }
+tr.front td { font-weight: bold; }
+.nodata { color: #555; font-style: italic; background: #f5f5f5; padding: 0.4em 0.8em;
+          border-left: 4px solid #bbb; }
+.banner { background: #c62828; color: white; font-weight: bold; padding: 0.8em 1em;
+          font-size: 1.1em; border-radius: 4px; }
+figure { margin: 1em 0 2em; }
+figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.85em; color: #333; max-width: 900px; }
+details summary { cursor: pointer; color: #1565c0; }
+.synthetic { background: #fff3cd; padding: 0.4em 0.8em; border-left: 4px solid #f0ad4e; }
+"""
+
+
+def esc(value):
+    """HTML-escaped text of any value."""
+    return html.escape("" if value is None else str(value))
+
+
+def no_data(what_to_run):
+    """The plain statement of a section without data."""
+    return (f'<p class="nodata">no data in this results folder (run {esc(what_to_run)} '
+            "to produce it)</p>")
+
+
+def table(headers, rows, table_id=None, row_classes=None, row_attrs=None):
+    """An HTML table; cells are already-escaped HTML strings ('num:' prefix right-aligns)."""
+    id_attr = f' id="{table_id}"' if table_id else ""
+    out = [f"<table{id_attr}>",
+           "<thead><tr>" + "".join(f"<th>{esc(h)}</th>" for h in headers) + "</tr></thead>",
+           "<tbody>"]
+    for i, row in enumerate(rows):
+        cls = row_classes[i] if row_classes else ""
+        attrs = row_attrs[i] if row_attrs else ""
+        cells = []
+        for cell in row:
+            if isinstance(cell, tuple):  # (css class, html)
+                cells.append(f'<td class="{cell[0]}">{cell[1]}</td>')
+            else:
+                cells.append(f"<td>{cell}</td>")
+        out.append(f'<tr class="{cls}" {attrs}>' + "".join(cells) + "</tr>")
+    out.append("</tbody></table>")
+    return "\n".join(out)
+
+
+def embed(path, caption, alt):
+    """A <figure> with the PNG at `path` embedded as a data URI."""
+    with open(path, "rb") as f:
+        data = base64.b64encode(f.read()).decode("ascii")
+    return (f'<figure><img alt="{esc(alt)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{esc(caption)}</figcaption></figure>")
+
+
+# --- 1. Header ---------------------------------------------------------------------------
+
+
+def section_header(results, directory):
+    """Suite, commit, date, closure, wall time, counts and the run-metadata table."""
+    counts = rd.record_counts(results)
+    written = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    parts = [f"<h1>fluidbed validation report: suite {esc(results.get('suite', '?'))}</h1>",
+             "<table id=\"summary\"><tbody>"]
+    for key, value in (
+            ("results folder", os.path.abspath(directory)),
+            ("suite", results.get("suite")),
+            ("commit", results.get("commit")),
+            ("report written", written),
+            ("closure", results.get("closure")),
+            ("total wall time", rd.fmt_seconds(results.get("wall_s"))),
+            ("jobs", results.get("jobs")),
+            ("records", f"{counts['passed']} passed / {counts['total']} total / "
+                        f"{counts['regressions']} regressions / "
+                        f"{counts['improvements']} improvements")):
+        parts.append(f"<tr><th>{esc(key)}</th><td>{esc(value)}</td></tr>")
+    parts.append("</tbody></table>")
+    if counts["regressions"]:
+        parts.append(f'<p class="banner">{counts["regressions"]} regression(s): expected '
+                     "passes that failed (see the scorecard)</p>")
+    runs = results.get("runs") or {}
+    if runs:
+        rows = []
+        for case, run in runs.items():
+            grid = run.get("grid")
+            rows.append([
+                esc(case), esc(run.get("scene")), ("num", esc(run.get("particles"))),
+                esc("x".join(str(g) for g in grid) if isinstance(grid, list) else grid),
+                ("num", esc(rd.fmt_number(run.get("dt")))),
+                ("num", esc(rd.fmt_number(run.get("dt_cfd")))),
+                ("num", esc(run.get("coupling_interval"))), esc(run.get("voidage_method")),
+                ("num", esc(rd.fmt_number(run.get("E")))),
+                ("num", esc(rd.fmt_number(run.get("eps0")))),
+                ("num", esc(rd.fmt_number(run.get("simulated_s")))),
+                ("num", esc(rd.fmt_number(run.get("wall_s")))),
+                ("num", esc(rd.fmt_number(run.get("max_mass_balance"), 2))),
+                ("num", esc(rd.fmt_number(run.get("max_momentum_balance"), 2))),
+            ])
+        parts.append("<h3>Runs</h3>")
+        parts.append(table(["case", "scene", "particles", "grid", "dt (s)", "dt_cfd (s)",
+                            "coupling interval", "voidage method", "E (Pa)", "eps0",
+                            "simulated (s)", "wall (s)", "max mass balance",
+                            "max momentum balance"], rows, table_id="runs"))
+    else:
+        parts.append('<p class="nodata">no run metadata in results.json</p>')
+    return "\n".join(parts)
+
+
+# --- 2. Figures --------------------------------------------------------------------------
+
+
+def section_figures(results, directory, fig_dir):
+    """The paper's Figs. 1-5, each always written."""
+    water = rd.load_theory(directory, "water-glass")
+    air = rd.load_theory(directory, "alumina-air")
+    specs = [
+        ("fig1.png", "Fig. 1", "Water-glass steady-state voidage versus fluid velocity (log-log)",
+         lambda p: rf.figure1(results, water, p)),
+        ("fig2.png", "Fig. 2", "Water-glass transient bed height after the velocity step",
+         lambda p: rf.figure2(results, directory, p)),
+        ("fig3.png", "Fig. 3", "Alumina-air steady voidage versus gas velocity (error bars "
+         "\u00b12 std)", lambda p: rf.figure3(results, air, p)),
+        ("fig4.png", "Fig. 4", "Alumina-air transient height after the velocity change",
+         lambda p: rf.figure4(results, directory, air, p)),
+        ("fig5.png", "Fig. 5", "Dynamic (rain-down) shock speed versus excess velocity",
+         lambda p: rf.figure5(results, air, p)),
+    ]
+    parts = ["<h2 id=\"figures\">Figures</h2>"]
+    for file_name, label, title, draw in specs:
+        path = os.path.join(fig_dir, file_name)
+        caption = draw(path)
+        parts.append(f"<h3 id=\"{label.replace('. ', '').lower()}\">{esc(label)}: {esc(title)}</h3>")
+        parts.append(embed(path, f"{label} {caption}", label))
+    return "\n".join(parts)
+
+
+# --- 3. Scorecard ------------------------------------------------------------------------
+
+
+def section_scorecard(results):
+    """One row per record, in results.json order."""
+    records = results.get("cases", [])
+    parts = ["<h2 id=\"scorecard\">Scorecard</h2>"]
+    if not records:
+        parts.append(no_data("fluidbed verify --suite quick --out DIR"))
+        return "\n".join(parts)
+    parts.append("<p>Velocities in mm/s (stored in m/s), numbers to 4 significant digits. "
+                 "Green: pass as expected; orange: an expected fail; red: a regression (an "
+                 "expected pass that fails); blue: an improvement (an expected fail that "
+                 "passes).</p>")
+    rows, classes, attrs = [], [], []
+    for r in records:
+        unit = r.get("unit", "")
+        cls, verdict = rd.outcome_label(r)
+        reason = r.get("tolerance_reason") or ""
+        expected = esc(r.get("expected", ""))
+        if r.get("expected_reason"):
+            expected += (f"<details><summary>why</summary>{esc(r['expected_reason'])}"
+                         "</details>")
+        if r.get("run_error"):
+            reason = f"{reason}\ncase failed to run: {r['run_error']}".strip()
+        rows.append([
+            ("case", esc(r.get("case"))), ("quantity", esc(r.get("quantity"))),
+            ("num measured", esc(rd.fmt_quantity(r.get("measured"), unit))),
+            ("num theory", esc(rd.fmt_quantity(r.get("theory"), unit))),
+            ("num paper", esc(rd.fmt_quantity(r.get("paper"), unit))),
+            ("unit", esc(rd.display_unit(unit))),
+            ("num error", esc(rd.fmt_error(r.get("error"), r.get("error_kind"), unit))),
+            ("num tolerance", esc(rd.fmt_error(r.get("tolerance"), r.get("error_kind"), unit))),
+            ("verdict", esc(verdict)), ("expected", expected),
+            ("reason", f"<details><summary>tolerance reason</summary>"
+                       f"<pre style=\"white-space: pre-wrap\">{esc(reason)}</pre></details>"
+             if reason else ""),
+        ])
+        classes.append(cls)
+        attrs.append(f'data-name="{esc(r.get("name"))}" '
+                     f'data-pass="{"true" if r.get("pass") else "false"}"')
+    parts.append(table(["case", "quantity", "measured", "theory", "paper", "unit", "error",
+                        "tolerance", "pass/fail", "expected", "tolerance reason"],
+                       rows, "scorecard", classes, attrs))
+    return "\n".join(parts)
+
+
+# --- 4. Speed-accuracy trade -------------------------------------------------------------
+
+
+def settings_change(entry, base_entry):
+    """What a run changes against the base run's settings, e.g. 'dt=1e-05 (base 5e-06)'."""
+    settings = entry.get("settings") or {}
+    base_settings = (base_entry or {}).get("settings") or {}
+    changes = [f"{key}={rd.settings_text({key: value})[len(key) + 1:]} (base "
+               f"{rd.settings_text({key: base_settings.get(key)})[len(key) + 1:]})"
+               for key, value in settings.items() if base_settings.get(key) != value]
+    return ", ".join(changes) if changes else "the base settings"
+
+
+def recommendation_text(base, recs):
+    """The plain-language recommendation of one base case, computed from `recs`.
+
+    Budgets that lead to the same run are merged into one sentence.
+    """
+    lines = []
+    base_entry = recs[0]["base"] if recs else None
+    if base_entry is not None and isinstance(base_entry.get("wall_s"), (int, float)):
+        lines.append(f"Base run of {base}: {base_entry.get('case')} "
+                     f"({rd.fmt_seconds(base_entry['wall_s'])} wall; "
+                     f"{rd.settings_text(base_entry.get('settings'))}).")
+    groups = []  # [(list of budgets, rec)], consecutive budgets with the same run merged
+    for rec in recs:
+        if groups and groups[-1][1]["entry"] is rec["entry"]:
+            groups[-1][0].append(rec["budget"])
+        else:
+            groups.append(([rec["budget"]], rec))
+    for budgets, rec in groups:
+        names = [f"{100 * b:.0f} %" for b in budgets]
+        budget = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+        e = rec["entry"]
+        if e is None:
+            lines.append(f"Within {budget} of the finest run: no run of {base} is that close.")
+            continue
+        text = (f"Within {budget} of the finest run: the cheapest run is {e.get('case')} "
+                f"({rd.entry_label(e)}), {rd.fmt_seconds(e['wall_s'])} wall, error vs the "
+                f"finest run {rd.fmt_percent(e['error_finest'])}")
+        if isinstance(e.get("error_pbm"), (int, float)):
+            text += f", vs the PBM {rd.fmt_percent(e['error_pbm'])}"
+        if rec["speedup"] is not None:
+            if e.get("is_base"):
+                text += "; that is the base run itself"
+            elif rec["speedup"] >= 1:
+                text += f"; {rec['speedup']:.2f}x faster than the base run"
+            else:
+                text += f"; {1 / rec['speedup']:.2f}x slower than the base run"
+        if not e.get("is_base"):
+            text += f". Settings: {settings_change(e, base_entry)}"
+        lines.append(text + ".")
+    return lines
+
+
+def section_trade(directory, fig_dir, figure_files):
+    """Per base case: the trade figure, the Pareto front, the table, the recommendation."""
+    parts = ["<h2 id=\"trade\">Speed-accuracy trade</h2>"]
+    data = rd.load_optional_json(os.path.join(directory, "trade", "results.json"))
+    trade = (data or {}).get("trade") or []
+    if not trade:
+        parts.append(no_data("the speed-accuracy trade suite into DIR/trade"))
+        return "\n".join(parts)
+    if data.get("synthetic"):
+        parts.append(f'<p class="synthetic">{esc(data.get("synthetic_note", "synthetic data"))}</p>')
+    parts.append("<p>Errors: <b>error_finest</b> is relative to the finest run of the same "
+                 "knob's sweep (0 for the finest itself), <b>error_pbm</b> relative to the "
+                 "Particle Bed Model. The Pareto front is the set of runs that no other run "
+                 "beats in both wall time and |error_finest|.</p>")
+    for b_index, base in enumerate(rd.trade_bases(trade)):
+        entries = [e for e in trade if e.get("base", "?") == base]
+        front = rd.pareto_front(entries)
+        safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in base)
+        file_name = f"trade-{safe}.png"
+        path = os.path.join(fig_dir, file_name)
+        rf.trade_figure(base, entries, front, path)
+        figure_files.append(file_name)
+        parts.append(f"<h3>{esc(base)}</h3>")
+        parts.append(embed(path, f"{base}: |error vs the finest run| (filled) and |error vs "
+                           "the PBM| (open) against wall time; labels knob=value; the grey step "
+                           "line is the Pareto front. Refused runs are only in the table.",
+                           f"trade {base}"))
+        parts.append("<p>Pareto front (cheapest first):</p>")
+        parts.append(f'<ol class="pareto" id="pareto-{esc(safe)}" data-base="{esc(base)}">')
+        for e in front:
+            parts.append(f'<li data-case="{esc(e.get("case"))}" data-knob="{esc(e.get("knob"))}" '
+                         f'data-value="{esc(e.get("value"))}">{esc(e.get("case"))} '
+                         f"({esc(rd.entry_label(e))}): {esc(rd.fmt_seconds(e['wall_s']))}, "
+                         f"|error vs finest| {esc(rd.fmt_percent(abs(e['error_finest'])))}</li>")
+        parts.append("</ol>")
+        parts.append("<p><b>Recommendation</b> (computed from these runs):</p><ul>")
+        for line in recommendation_text(base, rd.recommendations(entries)):
+            parts.append(f"<li>{esc(line)}</li>")
+        parts.append("</ul>")
+        rows, classes = [], []
+        front_ids = {id(e) for e in front}
+        for e in entries:
+            unit = e.get("unit", "")
+            refused = e.get("outcome") == "refused"
+            rows.append([
+                esc(e.get("case")), esc(e.get("knob")), esc(e.get("value")),
+                "base" if e.get("is_base") else "", esc(e.get("quantity")),
+                ("num", esc(rd.fmt_quantity(e.get("measured"), unit))),
+                ("num", esc(rd.fmt_quantity(e.get("theory"), unit))), esc(rd.display_unit(unit)),
+                ("num", esc(rd.fmt_percent(e.get("error_pbm")))),
+                ("num", esc(rd.fmt_percent(e.get("error_finest")))),
+                ("num", esc(rd.fmt_number(e.get("wall_s")))),
+                ("num", esc(rd.fmt_number(e.get("particle_steps")))),
+                esc(rd.settings_text(e.get("settings"))),
+                esc(("refused: " + str(e.get("message", ""))) if refused
+                    else e.get("outcome", "ran")),
+            ])
+            classes.append("front" if id(e) in front_ids else ("refused" if refused else ""))
+        parts.append(table(["case", "knob", "value", "", "quantity", "measured", "theory",
+                            "unit", "error vs PBM", "error vs finest", "wall (s)",
+                            "particle-steps", "settings", "outcome"], rows,
+                           f"trade-table-{safe}", classes))
+    return "\n".join(parts)
+
+
+# --- 5. Stability at the extremes --------------------------------------------------------
+
+EXTREME_OUTCOMES = ("stable-accurate", "refused", "stopped", "unstable-undetected")
+
+
+def section_extremes(directory, fig_dir, figure_files):
+    """The extremes matrix: counts, a banner for undetected instabilities, the table."""
+    parts = ["<h2 id=\"extremes\">Stability at the extremes</h2>"]
+    data = rd.load_optional_json(os.path.join(directory, "extremes", "results.json"))
+    entries = (data or {}).get("extremes") or []
+    if not entries:
+        parts.append(no_data("the stability-at-the-extremes matrix into DIR/extremes"))
+        return "\n".join(parts)
+    if data.get("synthetic"):
+        parts.append(f'<p class="synthetic">{esc(data.get("synthetic_note", "synthetic data"))}</p>')
+    bad = [e for e in entries if e.get("outcome") == "unstable-undetected"]
+    if bad:
+        parts.append('<p class="banner" id="unstable-banner">A bug: '
+                     f"{len(bad)} run(s) went unstable without the solver noticing "
+                     f"({esc(', '.join(str(e.get('case')) for e in bad))}). A run must be "
+                     "refused, stopped, or stable and accurate.</p>")
+    counts = {o: sum(1 for e in entries if e.get("outcome") == o) for o in EXTREME_OUTCOMES}
+    others = len(entries) - sum(counts.values())
+    count_text = ", ".join(f"{o}: {n}" for o, n in counts.items())
+    if others:
+        count_text += f", other: {others}"
+    parts.append(f'<p id="extremes-counts">{len(entries)} runs: {esc(count_text)}.</p>')
+    path = os.path.join(fig_dir, "extremes.png")
+    rf.extremes_figure(entries, path)
+    figure_files.append("extremes.png")
+    parts.append(embed(path, "Wall time of each extremes run, coloured by outcome.", "extremes"))
+    rows, classes = [], []
+    for e in entries:
+        check = e.get("check")
+        if check:
+            check_text = (f"{check.get('quantity')}: {rd.fmt_number(check.get('measured'))} vs "
+                          f"{rd.fmt_number(check.get('reference'))}, error "
+                          f"{rd.fmt_percent(check.get('error'), 1)} (tolerance "
+                          f"{rd.fmt_percent(check.get('tolerance'), 1)})")
+        else:
+            check_text = "\u2014"
+        outcome = e.get("outcome", "?")
+        expected = e.get("expected_outcome", "")
+        mark = "" if not expected or expected == outcome else " (unexpected)"
+        rows.append([esc(e.get("case")), esc(e.get("edge")), esc(e.get("setting")),
+                     esc(expected), ("outcome", esc(outcome + mark)), esc(e.get("message")),
+                     esc(check_text), ("num", esc(rd.fmt_number(e.get("wall_s"))))])
+        classes.append(outcome)
+    parts.append(table(["case", "edge", "setting", "expected", "outcome", "message", "check",
+                        "wall (s)"], rows, "extremes-table", classes))
+    return "\n".join(parts)
+
+
+# --- 6. Performance ----------------------------------------------------------------------
+
+
+def section_performance(directory, fig_dir, figure_files):
+    """Benchmarks: ns per particle-step, coupling share, peer ratio, baseline comparison."""
+    parts = ["<h2 id=\"performance\">Performance</h2>"]
+    bench = rd.load_bench(directory)
+    if bench is None:
+        parts.append(no_data("the Google Benchmark cases (bm_dem_step, bm_coupled "
+                             "--benchmark_out=DIR/bench/NAME.json) and "
+                             "benchmarks/lammps/compare.sh"))
+        return "\n".join(parts)
+    synthetic = [f for f, d in bench["files"].items() if (d.get("context") or {}).get("synthetic")]
+    if synthetic:
+        parts.append(f'<p class="synthetic">synthetic benchmark data: {esc(", ".join(synthetic))}</p>')
+    rows = rd.bench_rows(bench["files"])
+    if rows:
+        table_rows = [[esc(r["file"]), esc(r["name"]), esc(r["scene"]), ("num", esc(r["threads"])),
+                       ("num", esc(rd.fmt_number(r["ns_per_particle_step"]))),
+                       ("num", esc(rd.fmt_percent(r["fluid_share"], 1)
+                                   if r["fluid_share"] is not None else "\u2014")),
+                       ("num", esc(rd.fmt_number(r["particles"]))),
+                       ("num", esc(f"{rd.fmt_number(r['real_time'])} {r['time_unit']}"))]
+                      for r in rows]
+        parts.append(table(["file", "benchmark", "scene", "threads", "ns / particle-step",
+                            "fluid share", "particles", "real time"], table_rows, "bench-table"))
+    else:
+        parts.append('<p class="nodata">no Google Benchmark JSON in DIR/bench</p>')
+    ratios = rd.coupling_ratios(rows)
+    if ratios:
+        parts.append("<h3>CFD and coupling share</h3>")
+        parts.append(table(
+            ["scene", "coupled (ns/p-step)", "DEM only (ns/p-step)", "coupled / DEM only",
+             "share of the coupled step", "fluid share (timer)"],
+            [[esc(c["scene"]), ("num", esc(rd.fmt_number(c["coupled"]))),
+              ("num", esc(rd.fmt_number(c["dem_only"]))), ("num", esc(f"{c['ratio']:.3f}")),
+              ("num", esc(rd.fmt_percent(c["share"], 1))),
+              ("num", esc(rd.fmt_percent(c["fluid_share"], 1)
+                          if c["fluid_share"] is not None else "\u2014"))] for c in ratios],
+            "coupling-table"))
+        parts.append("<p>BM_coupled over BM_dem_only on the same bed: the cost the CFD and the "
+                     "coupling add to the DEM (share = 1 - DEM only / coupled).</p>")
+    peer = bench["peer"]
+    if peer:
+        ratio = peer.get("ratio_peer_over_ours")
+        parts.append("<h3>Peer comparison</h3>")
+        parts.append(f"<p id=\"peer\">{esc(peer.get('peer'))} on {esc(peer.get('scene'))} "
+                     f"(dt = {esc(rd.fmt_number(peer.get('dt')))} s, {esc(peer.get('steps'))} "
+                     f"steps): ours {esc(rd.fmt_number(peer.get('ours_ns_per_particle_step')))}, "
+                     f"peer {esc(rd.fmt_number(peer.get('peer_ns_per_particle_step')))} ns per "
+                     f"particle-step; peer / ours = "
+                     f"{esc(f'{ratio:.2f}' if isinstance(ratio, (int, float)) else ratio)} "
+                     f"(above 1: we are faster).</p>")
+    if rows or peer:
+        path = os.path.join(fig_dir, "perf.png")
+        rf.perf_figure(rows, peer, path)
+        figure_files.append("perf.png")
+        parts.append(embed(path, "ns per particle-step per benchmark (blue: DEM step, orange: "
+                           "coupled / DEM-only intervals, red: the peer code).", "performance"))
+    compare = bench["compare"]
+    parts.append("<h3>Baseline comparison</h3>")
+    if compare:
+        threshold = compare.get("threshold", rd.DEFAULT_REGRESSION_THRESHOLD)
+        regressions = compare.get("regressions") or []
+        parts.append(f"<p>Baseline {esc(compare.get('baseline'))}; threshold "
+                     f"{esc(rd.fmt_percent(threshold, 0))} slower; "
+                     f"{len(regressions)} regression(s).</p>")
+        compare_rows = compare.get("rows") or regressions
+        table_rows, classes = [], []
+        for r in compare_rows:
+            change = r.get("change")
+            table_rows.append([esc(r.get("name")), ("num", esc(rd.fmt_number(r.get("baseline")))),
+                               ("num", esc(rd.fmt_number(r.get("current")))),
+                               ("num", esc(rd.fmt_percent(change, 1)))])
+            is_regression = isinstance(change, (int, float)) and change > threshold
+            classes.append("highlight" if is_regression else "")
+        parts.append(table(["benchmark", "baseline", "current", "change"], table_rows,
+                           "compare-table", classes))
+    else:
+        parts.append(no_data("the benchmark baseline comparison into DIR/bench/compare.json"))
+    return "\n".join(parts)
+
+
+# --- Main --------------------------------------------------------------------------------
+
+
+def write_report(directory, out_dir):
+    """Write out_dir/report.html and out_dir/report-figures/*.png; returns the figure names."""
+    results = rd.load_results(directory)
+    fig_dir = os.path.join(out_dir, "report-figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    figure_files = [f"fig{i}.png" for i in range(1, 6)]
+    body = [section_header(results, directory),
+            section_figures(results, directory, fig_dir),
+            section_scorecard(results),
+            section_trade(directory, fig_dir, figure_files),
+            section_extremes(directory, fig_dir, figure_files),
+            section_performance(directory, fig_dir, figure_files)]
+    page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>fluidbed report: {esc(results.get('suite'))} "
+            f"{esc(results.get('commit'))}</title><style>{CSS}</style></head><body>\n"
+            + "\n".join(body) + "\n</body></html>\n")
+    with open(os.path.join(out_dir, "report.html"), "w", encoding="utf-8") as f:
+        f.write(page)
+    return figure_files
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("dir", metavar="DIR", help="results folder (holds results.json)")
+    parser.add_argument("--out", metavar="OUTDIR", help="write the report here (default DIR)")
+    args = parser.parse_args(argv)
+    out_dir = args.out or args.dir
+    try:
+        figures = write_report(args.dir, out_dir)
+    except rd.ReportInputError as e:
+        print(f"fluidbed_report: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    print(f"fluidbed_report: wrote {os.path.join(out_dir, 'report.html')} and "
+          f"{len(figures)} figures in {os.path.join(out_dir, 'report-figures')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,384 @@
+"""Reading a fluidbed results folder, and the pure computations of the report.
+
+Everything here works on plain Python data (dicts from the JSON files, lists of floats) and
+knows nothing of HTML or matplotlib, so that it can be read and checked on its own. SI units
+throughout; conversion to mm/s happens only in the display helpers at the end.
+"""
+
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+# --- Units and display -------------------------------------------------------------------
+
+MM_PER_M = 1e3  # velocities are stored in m/s and shown in mm/s
+DISPLAY_DIGITS = 4  # significant digits of every number the report shows (the checker's rule)
+
+
+def display_unit(unit):
+    """The unit a quantity is shown in: m/s becomes mm/s, the rest is kept."""
+    return "mm/s" if unit == "m/s" else (unit or "")
+
+
+def display_scale(unit):
+    """Factor from the stored SI value to the displayed value."""
+    return MM_PER_M if unit == "m/s" else 1.0
+
+
+def fmt_number(value, digits=DISPLAY_DIGITS):
+    """A number with `digits` significant digits; an em dash for a missing value."""
+    if value is None:
+        return "\u2014"
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    if math.isnan(v):
+        return "nan"
+    return f"{v:.{digits}g}"
+
+
+def fmt_quantity(value, unit):
+    """A stored SI value as displayed: velocities in mm/s, 4 significant digits."""
+    if value is None:
+        return fmt_number(None)
+    return fmt_number(float(value) * display_scale(unit))
+
+
+def fmt_error(error, kind, unit):
+    """An error or tolerance: relative ones as a percentage, absolute ones in display units."""
+    if error is None:
+        return fmt_number(None)
+    if kind == "relative":
+        return f"{100.0 * float(error):.1f} %"
+    text = fmt_quantity(error, unit)
+    du = display_unit(unit)
+    return f"{text} {du}" if du and du != "-" else text
+
+
+def fmt_percent(fraction, digits=2):
+    """A fraction as a percentage with `digits` decimals; em dash when missing."""
+    if fraction is None:
+        return "\u2014"
+    return f"{100.0 * float(fraction):.{digits}f} %"
+
+
+def fmt_seconds(seconds):
+    """A wall time in s, min or h, whichever reads best."""
+    if seconds is None:
+        return "\u2014"
+    s = float(seconds)
+    if s < 120:
+        return f"{s:.3g} s"
+    if s < 7200:
+        return f"{s / 60:.3g} min"
+    return f"{s / 3600:.3g} h"
+
+
+# --- Reading files -----------------------------------------------------------------------
+
+
+class ReportInputError(Exception):
+    """The results folder cannot be reported on (no results.json, unreadable JSON)."""
+
+
+def load_json(path):
+    """The JSON object at `path`, or None when the file does not exist."""
+    if not os.path.isfile(path):
+        return None
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def load_optional_json(path):
+    """Like load_json, for optional parts: an unreadable file is reported on stderr and
+    treated as absent, so that one broken file does not stop the report."""
+    try:
+        return load_json(path)
+    except (json.JSONDecodeError, UnicodeDecodeError, OSError) as e:
+        print(f"fluidbed_report: ignoring {path}: {e}", file=sys.stderr)
+        return None
+
+
+def load_results(directory):
+    """DIR/results.json; raises ReportInputError with a readable message when it is missing."""
+    path = os.path.join(directory, "results.json")
+    if not os.path.isfile(path):
+        raise ReportInputError(
+            f"no results.json in '{directory}': give the --out folder of a "
+            "`fluidbed verify` run (e.g. fluidbed verify --suite quick --out DIR)")
+    try:
+        with open(path, encoding="utf-8") as f:
+            results = json.load(f)
+    except json.JSONDecodeError as e:
+        raise ReportInputError(f"{path} is not valid JSON: {e}") from e
+    if not isinstance(results, dict):
+        raise ReportInputError(f"{path} does not hold a JSON object")
+    results.setdefault("cases", [])
+    results.setdefault("runs", {})
+    return results
+
+
+def load_timeseries(directory, case):
+    """DIR/cases/<case>/timeseries.csv as {column: list of float}, or None if absent/empty."""
+    path = os.path.join(directory, "cases", case, "timeseries.csv")
+    if not os.path.isfile(path):
+        return None
+    columns = {}
+    with open(path, encoding="utf-8", newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if not header:
+            return None
+        header = [h.strip() for h in header]
+        for name in header:
+            columns[name] = []
+        for row in reader:
+            if len(row) != len(header):
+                continue  # a truncated last line of a run that was stopped
+            try:
+                values = [float(x) for x in row]
+            except ValueError:
+                continue
+            for name, v in zip(header, values):
+                columns[name].append(v)
+    if not columns.get("t"):
+        return None
+    return columns
+
+
+def load_theory(directory, scene):
+    """DIR/theory/<scene>.json (the PBM of that scene), or None."""
+    return load_optional_json(os.path.join(directory, "theory", f"{scene}.json"))
+
+
+def load_bench(directory):
+    """DIR/bench: (benchmark files {file name: json}, peer.json, compare.json); None if absent."""
+    bench_dir = os.path.join(directory, "bench")
+    if not os.path.isdir(bench_dir):
+        return None
+    files = {}
+    for path in sorted(glob.glob(os.path.join(bench_dir, "*.json"))):
+        name = os.path.basename(path)
+        if name in ("peer.json", "compare.json"):
+            continue
+        data = load_optional_json(path)
+        if isinstance(data, dict) and "benchmarks" in data:
+            files[name] = data
+    peer = load_optional_json(os.path.join(bench_dir, "peer.json"))
+    compare = load_optional_json(os.path.join(bench_dir, "compare.json"))
+    if not files and peer is None and compare is None:
+        return None
+    return {"files": files, "peer": peer, "compare": compare}
+
+
+# --- Records -----------------------------------------------------------------------------
+
+
+def record_scene(record, runs):
+    """The scene of a record's run (record.run.scene, else runs[case].scene)."""
+    run = record.get("run") or runs.get(record.get("case"), {}) or {}
+    return run.get("scene")
+
+
+def record_velocity(record):
+    """The inlet velocity a steady record belongs to: details.U, else u2 or u1 (m/s)."""
+    details = record.get("details") or {}
+    for key in ("U", "u2", "u1"):
+        value = details.get(key)
+        if isinstance(value, (int, float)):
+            return float(value)
+    return None
+
+
+def outcome_label(record):
+    """(css class, text) of a record's verdict against its expectation.
+
+    The text always starts with 'pass' or 'fail' (what the run measured); the rest says how
+    that compares with the expectation: an expected pass that fails is a regression, an
+    expected fail that passes is an improvement.
+    """
+    passed = bool(record.get("pass"))
+    expected_pass = record.get("expected", "pass") == "pass"
+    if record.get("quantity") == "run" and record.get("measured") is None:
+        return "regression", "fail (case did not run)"
+    if passed and expected_pass:
+        return "pass", "pass"
+    if passed and not expected_pass:
+        return "improvement", "pass (improvement: expected to fail)"
+    if not passed and not expected_pass:
+        return "expected-fail", "fail (expected)"
+    return "regression", "fail (regression)"
+
+
+def record_counts(results):
+    """passed / total / regressions / improvements, from the top level or the records."""
+    records = results.get("cases", [])
+    labels = [outcome_label(r)[0] for r in records]
+    return {
+        "passed": results.get("passed", sum(1 for r in records if r.get("pass"))),
+        "total": results.get("records", len(records)),
+        "regressions": results.get("unexpected_outcomes", labels.count("regression")),
+        "improvements": results.get("improvements", labels.count("improvement")),
+    }
+
+
+# --- Speed-accuracy trade ----------------------------------------------------------------
+
+ERROR_BUDGETS = (0.01, 0.02, 0.05, 0.10)  # the brief's budgets vs the finest run: 1, 2, 5, 10 %
+
+
+def trade_usable(entry):
+    """A trade entry that ran and can be placed on the cost-error plane."""
+    return (entry.get("outcome", "ok") != "refused" and entry.get("measured") is not None
+            and isinstance(entry.get("wall_s"), (int, float))
+            and isinstance(entry.get("error_finest"), (int, float)))
+
+
+def trade_bases(trade):
+    """Base case names in order of first appearance."""
+    bases = []
+    for entry in trade:
+        base = entry.get("base", "?")
+        if base not in bases:
+            bases.append(base)
+    return bases
+
+
+def pareto_front(entries):
+    """Entries not dominated in (wall_s, |error_finest|), sorted by wall_s.
+
+    A run dominates another when it is no slower and no less accurate, and strictly better in
+    one of the two. Ties (same cost and error) are all kept.
+    """
+    points = [e for e in entries if trade_usable(e)]
+    front = []
+    for a in points:
+        ca, ea = float(a["wall_s"]), abs(float(a["error_finest"]))
+        dominated = False
+        for b in points:
+            if b is a:
+                continue
+            cb, eb = float(b["wall_s"]), abs(float(b["error_finest"]))
+            if cb <= ca and eb <= ea and (cb < ca or eb < ea):
+                dominated = True
+                break
+        if not dominated:
+            front.append(a)
+    front.sort(key=lambda e: (float(e["wall_s"]), abs(float(e["error_finest"]))))
+    return front
+
+
+def base_run(entries):
+    """The base run of one base case's entries (is_base), preferring one that ran."""
+    bases = [e for e in entries if e.get("is_base")]
+    for e in bases:
+        if trade_usable(e):
+            return e
+    return bases[0] if bases else None
+
+
+def entry_label(entry):
+    """knob=value, the label of a trade run."""
+    return f"{entry.get('knob', '?')}={entry.get('value', '?')}"
+
+
+def settings_text(settings):
+    """The settings of a trade run on one line: 'dt=5e-06, E=1e+07, ...'."""
+    if not settings:
+        return "settings not recorded"
+    parts = []
+    for key, value in settings.items():
+        if isinstance(value, list):
+            value = "x".join(fmt_number(v) for v in value)
+        elif isinstance(value, float):
+            value = fmt_number(value)
+        parts.append(f"{key}={value}")
+    return ", ".join(parts)
+
+
+def recommendations(entries, budgets=ERROR_BUDGETS):
+    """For each error budget, the cheapest run within it (vs the finest run of its sweep).
+
+    Returns a list of dicts {budget, entry (or None), speedup (base wall_s / entry wall_s, or
+    None), base (the base entry or None)}: data for the plain-language statement.
+    """
+    usable = [e for e in entries if trade_usable(e)]
+    base = base_run(entries)
+    base_wall = base.get("wall_s") if base else None
+    out = []
+    for budget in budgets:
+        within = [e for e in usable if abs(float(e["error_finest"])) <= budget]
+        best = min(within, key=lambda e: float(e["wall_s"])) if within else None
+        speedup = None
+        if best is not None and isinstance(base_wall, (int, float)) and float(best["wall_s"]) > 0:
+            speedup = float(base_wall) / float(best["wall_s"])
+        out.append({"budget": budget, "entry": best, "speedup": speedup, "base": base})
+    return out
+
+
+# --- Benchmarks --------------------------------------------------------------------------
+
+DEFAULT_REGRESSION_THRESHOLD = 0.10  # a benchmark 10 % slower than its baseline is a regression
+
+
+def bench_rows(files):
+    """One row per benchmark run: file, name, kind, scene, threads, ns per particle-step...
+
+    With repetitions, Google Benchmark writes iteration rows and aggregates; the median
+    aggregate is used where it exists, otherwise the mean of the iteration rows.
+    """
+    rows = []
+    for file_name, data in files.items():
+        by_run = {}
+        for b in data.get("benchmarks", []):
+            run_name = b.get("run_name") or b.get("name", "?")
+            by_run.setdefault(run_name, []).append(b)
+        for run_name, items in by_run.items():
+            medians = [b for b in items if b.get("run_type") == "aggregate"
+                       and b.get("aggregate_name") == "median"]
+            iterations = [b for b in items if b.get("run_type", "iteration") != "aggregate"]
+            chosen = medians[:1] or iterations
+            if not chosen:
+                continue
+
+            def mean_of(key):
+                values = [float(b[key]) for b in chosen if isinstance(b.get(key), (int, float))]
+                return sum(values) / len(values) if values else None
+
+            parts = run_name.split("/")
+            threads = chosen[0].get("threads")
+            for p in parts:
+                if p.startswith("threads:"):
+                    threads = int(p.split(":", 1)[1])
+            rows.append({
+                "file": file_name,
+                "name": run_name,
+                "kind": parts[0],
+                "scene": parts[1] if len(parts) > 1 else "",
+                "threads": threads,
+                "real_time": mean_of("real_time"),
+                "time_unit": chosen[0].get("time_unit", ""),
+                "ns_per_particle_step": mean_of("ns_per_particle_step"),
+                "fluid_share": mean_of("fluid_share"),
+                "particles": mean_of("particles"),
+            })
+    return rows
+
+
+def coupling_ratios(rows):
+    """Per scene: BM_coupled ns over BM_dem_only ns (the cost the CFD and coupling add)."""
+    coupled = {r["scene"]: r for r in rows if r["kind"] == "BM_coupled"}
+    dem_only = {r["scene"]: r for r in rows if r["kind"] == "BM_dem_only"}
+    out = []
+    for scene in coupled:
+        c, d = coupled[scene], dem_only.get(scene)
+        if d and c["ns_per_particle_step"] and d["ns_per_particle_step"]:
+            ratio = c["ns_per_particle_step"] / d["ns_per_particle_step"]
+            out.append({"scene": scene, "coupled": c["ns_per_particle_step"],
+                        "dem_only": d["ns_per_particle_step"], "ratio": ratio,
+                        "share": 1.0 - 1.0 / ratio, "fluid_share": c.get("fluid_share")})
+    return out

@@ -1,0 +1,503 @@
+"""The report's figures: the paper's Figs. 1-5, the trade plots, extremes and performance.
+
+Each figure function draws one PNG and returns a caption (plain text) that says what is
+simulated, what is theory and what is the paper's quoted value. A figure is always written:
+without data its axes carry a "no data" note, so that every fig*.png exists.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+import report_data as rd  # noqa: E402
+
+MM = rd.MM_PER_M  # m -> mm and m/s -> mm/s, for axes only
+FIG_SIZE = (6.4, 4.4)  # inches; about 640 x 440 px at the DPI below
+DPI = 100
+
+# The paper's quoted values (spec/000_82f6075e203fab0e.txt), shown as such, never as targets.
+PAPER_WATER_U_MF = 0.68e-3  # m/s, "u_mf = 0.68 mm/s" for glass at eps0 = 0.417 (spec item 5)
+PAPER_WATER_EPS0 = 0.417
+PAPER_AIR_U_MB = 8.4e-3  # m/s, alumina minimum bubbling velocity
+PAPER_AIR_EPS_MB = 0.543
+PAPER_AIR_U_9 = 9.0e-3  # m/s, "an average voidage of eps = 0.536 is found" at 9.0 mm/s
+PAPER_AIR_EPS_9 = 0.536
+PAPER_RAIN_FIT = 37.7e-3  # m/s, intercept of the paper's linear fit (Fig. 5)
+PAPER_RAIN_EQ8 = 34.6e-3  # m/s, the paper's Eq. (8) value at eps0 = 0.455
+PAPER_FIG3_SIGMAS = 2.0  # Fig. 3's error bars are "twice the standard deviation"
+
+MIN_FIT_POINTS = 3  # the rain-down fit is over >= 3 velocities (verification/suites/README.md)
+STEADY_QUANTITIES = ("steady-voidage", "steady-voidage-u1", "final-voidage-u2")
+NO_DATA_STYLE = dict(ha="center", va="center", fontsize=9, color="0.35", wrap=True,
+                     bbox=dict(boxstyle="round", fc="0.95", ec="0.7"))
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+
+
+def _no_data(ax, text):
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, **NO_DATA_STYLE)
+
+
+def _mm(values):
+    return np.asarray(values, dtype=float) * MM
+
+
+def _interp(ts, column, t):
+    return float(np.interp(t, ts["t"], ts[column]))
+
+
+# --- Fig. 1 ------------------------------------------------------------------------------
+
+
+def steady_records(results, scene):
+    """Steady-voidage records of one scene with a velocity, in results order."""
+    out = []
+    for r in results.get("cases", []):
+        if rd.record_scene(r, results.get("runs", {})) != scene or r.get("measured") is None:
+            continue
+        if r.get("scenario") == "steady-expansion" or r.get("quantity") in STEADY_QUANTITIES:
+            if r.get("quantity") in STEADY_QUANTITIES and rd.record_velocity(r) is not None:
+                out.append(r)
+    return out
+
+
+def figure1(results, theory, path):
+    """Water-glass steady voidage against inlet velocity, log-log, with the PBM's U_eq(eps)."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    records = steady_records(results, "water-glass")
+    notes = []
+    if theory and theory.get("sweep"):
+        sw = theory["sweep"]
+        ax.plot(_mm(sw["U_eq"]), sw["eps"], "-", color="C0",
+                label=f"PBM U_eq(\u03b5), {theory.get('closure', '?')} closure")
+        ax.plot([theory["u_mf"] * MM], [theory["eps0"]], "o", mfc="none", color="C0",
+                label=f"PBM u_mf = {theory['u_mf'] * MM:.3g} mm/s at \u03b50 = {theory['eps0']:.3f}")
+        notes.append(f"the line is the PBM equilibrium U_eq(eps) on the {theory.get('closure')} "
+                     "closure (theory/water-glass.json)")
+    else:
+        notes.append("no theory/water-glass.json, so no PBM curve")
+    ax.plot([PAPER_WATER_U_MF * MM], [PAPER_WATER_EPS0], "*", color="C3", ms=11,
+            label="paper, quoted: u_mf = 0.68 mm/s at \u03b50 = 0.417")
+    if records:
+        x = [rd.record_velocity(r) * MM for r in records]
+        y = [r["measured"] for r in records]
+        err = [(r.get("details") or {}).get("eps_space_std") or 0.0 for r in records]
+        ax.errorbar(x, y, yerr=err, fmt="s", color="k", capsize=3,
+                    label="DEM-CFD steady mean (\u00b11 cell-to-cell std)")
+        notes.insert(0, "points: time-mean bed voidage of the water-glass steady records "
+                     f"({', '.join(r['name'] for r in records)}), error bars one standard "
+                     "deviation of the cell voidage below the surface (details.eps_space_std)")
+    else:
+        _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
+                 "or --suite paper to produce it)")
+        notes.insert(0, "no water-glass steady-voidage records in this results folder")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(0.2, 20)  # mm/s: the paper's 0.9-4 mm/s and the PBM from u_mf to ~u_t
+    ax.set_ylim(0.38, 1.0)
+    ticks = [0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+    ax.set_yticks(ticks, [f"{t:.1f}" for t in ticks])
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.set_xlabel("inlet velocity U (mm/s)")
+    ax.set_ylabel("voidage \u03b5")
+    ax.set_title("Fig. 1: water-glass steady voidage")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(True, which="both", alpha=0.3)
+    _save(fig, path)
+    return ("; ".join(notes) + ". The star is the paper's quoted u_mf = 0.68 mm/s at "
+            "eps0 = 0.417, from an unnamed packed-bed formula (spec README item 5): a quoted "
+            "value, not a target.")
+
+
+# --- Figs. 2 and 4: transient bed height -------------------------------------------------
+
+
+def surface_records(results, scene):
+    """Surface-speed (Eq. 7) records of one scene: {case: [records]} in results order."""
+    out = {}
+    for r in results.get("cases", []):
+        if (rd.record_scene(r, results.get("runs", {})) == scene
+                and str(r.get("quantity", "")).startswith("surface-speed")
+                and r.get("measured") is not None):
+            out.setdefault(r["case"], []).append(r)
+    return out
+
+
+def _draw_height(ax, ts, color, label):
+    ax.plot(ts["t"], _mm(ts["bed_height"]), "-", color=color, lw=1.4, label=label)
+    if ts.get("top_particles_height"):
+        ax.plot(ts["t"], _mm(ts["top_particles_height"]), "-", color=color, lw=0.8, alpha=0.3)
+
+
+def _slope_line(ax, ts, t0, slope, duration, color):
+    """Dashed line from (t0, H(t0)) with the given slope (m/s) over `duration` seconds."""
+    h0 = _interp(ts, "bed_height", t0)
+    t_end = min(t0 + duration, ts["t"][-1])
+    ax.plot([t0, t_end], [h0 * MM, (h0 + slope * (t_end - t0)) * MM], "--", color=color, lw=1.2)
+    return h0
+
+
+def _transient_from_records(ax, directory, cases):
+    """Heights of cases with surface-speed records and their Eq. (7) lines; caption parts."""
+    notes, slope_lines = [], []
+    drawn = 0
+    for i, (case, records) in enumerate(cases.items()):
+        ts = rd.load_timeseries(directory, case)
+        color = f"C{i % 10}"
+        if ts is None:
+            notes.append(f"{case}: no timeseries.csv")
+            continue
+        drawn += 1
+        _draw_height(ax, ts, color, case)
+        for r in records:
+            details = r.get("details") or {}
+            window = details.get("window") or [ts["t"][0], ts["t"][-1]]
+            t0 = float(window[0])
+            theory = r.get("theory")
+            if theory is None:
+                continue
+            predicted = details.get("predicted_dH")
+            if predicted and theory > 0:
+                duration = float(predicted) / float(theory)  # time to complete the rise at Eq. (7)
+            else:
+                duration = 1.5 * (float(window[1]) - t0)  # window plus half, to show the trend
+            _slope_line(ax, ts, t0, float(theory), duration, color)
+            slope_lines.append(f"{case} {r['quantity']} (t0 = {t0:.3g} s): measured "
+                               f"{r['measured'] * MM:.3g}, Eq. (7) {theory * MM:.3g} mm/s")
+            notes.append(f"{case}/{r['quantity']}: measured {r['measured'] * MM:.4g} mm/s, "
+                         f"Eq. (7) {theory * MM:.4g} mm/s (from t = {t0:.3g} s)")
+    if not drawn:
+        _no_data(ax, "no data in this results folder: no timeseries.csv for\n"
+                 + ", ".join(cases) + "\n(run fluidbed verify to produce it)")
+    if slope_lines:
+        ax.text(0.02, 0.98, "\n".join(slope_lines), transform=ax.transAxes, va="top",
+                fontsize=6.5, bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+    return notes
+
+
+def figure2(results, directory, path):
+    """Water-glass bed height after the step, with the Eq. (7) slopes."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    cases = surface_records(results, "water-glass")
+    notes = _transient_from_records(ax, directory, cases) if cases else []
+    if not cases:
+        _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
+                 "(glass-column) or --suite paper to produce it)")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("bed height H (mm)")
+    ax.set_title("Fig. 2: water-glass transient bed height")
+    if cases:
+        ax.legend(fontsize=7, loc="lower right")
+    ax.grid(True, alpha=0.3)
+    _save(fig, path)
+    head = ("Solid lines: simulated bed height (half-solid-fraction level); faint lines: the "
+            "grid-free top-particle height; dashed: the Eq. (7) slope dH/dt = u2 - u1 (the "
+            "theory value of each surface-speed record) from the height at the step until the "
+            "predicted rise is complete. The paper gives no number, only its Fig. 2 curves.")
+    return head + (" " + "; ".join(notes) + "." if notes else
+                   " No water-glass step-change records in this results folder.")
+
+
+def figure4(results, directory, theory, path):
+    """Alumina-air transient height: Eq. (7) records if any, else the regime runs from packed."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    cases = surface_records(results, "alumina-air")
+    notes = []
+    if cases:
+        notes = _transient_from_records(ax, directory, cases)
+        head = ("Solid: simulated bed height; faint: top-particle height; dashed: Eq. (7) "
+                "slope of each surface-speed record (its theory value).")
+    else:
+        head = ("No alumina surface-speed record: shown are the alumina regime runs from the "
+                "packed bed, with dashed lines of slope u - u_mf(eps0), u_mf from "
+                "theory/alumina-air.json (Eq. (7) with u1 = u_mf, spec item 8), not a scored "
+                "record.")
+        regime_cases = []
+        for r in results.get("cases", []):
+            if (r.get("scenario") == "regime"
+                    and rd.record_scene(r, results.get("runs", {})) == "alumina-air"
+                    and r["case"] not in [c for c, _ in regime_cases]):
+                regime_cases.append((r["case"], rd.record_velocity(r)))
+        u_mf = theory.get("u_mf") if theory else None
+        drawn = 0
+        for i, (case, velocity) in enumerate(regime_cases):
+            ts = rd.load_timeseries(directory, case)
+            if ts is None:
+                notes.append(f"{case}: no timeseries.csv")
+                continue
+            drawn += 1
+            color = f"C{i % 10}"
+            _draw_height(ax, ts, color, case)
+            u = velocity if velocity is not None else ts["U_in"][0]
+            if u_mf is not None:
+                slope = u - u_mf
+                h_max = max(ts["bed_height"])
+                h0 = ts["bed_height"][0]
+                # draw the line until it passes the highest simulated height
+                duration = (h_max - h0) / slope if slope > 0 else ts["t"][-1] - ts["t"][0]
+                _slope_line(ax, ts, ts["t"][0], slope, duration, color)
+                notes.append(f"{case}: U = {u * MM:.3g} mm/s, slope u - u_mf = "
+                             f"{slope * MM:.3g} mm/s (u_mf = {u_mf * MM:.3g} mm/s at "
+                             f"eps0 = {theory.get('eps0', float('nan')):.3f})")
+        if regime_cases and not drawn:
+            _no_data(ax, "no data in this results folder: no timeseries.csv for\n"
+                     + ", ".join(c for c, _ in regime_cases)
+                     + "\n(run fluidbed verify to produce it)")
+        if not regime_cases:
+            _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
+                     "(alumina-2d-*) or --suite paper to produce it)")
+        elif u_mf is None:
+            notes.append("no theory/alumina-air.json, so no slope lines")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("bed height H (mm)")
+    ax.set_title("Fig. 4: alumina-air transient bed height")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="lower right")
+    ax.grid(True, alpha=0.3)
+    _save(fig, path)
+    return head + (" " + "; ".join(notes) + "." if notes else "") + (
+        " The paper gives no number, only its Fig. 4 curves.")
+
+
+# --- Fig. 3 ------------------------------------------------------------------------------
+
+
+def bubbling_cases(results):
+    """Cases whose regime-bubbling record measured 1 (bubbling)."""
+    return {r["case"] for r in results.get("cases", [])
+            if r.get("quantity") == "regime-bubbling" and r.get("measured") == 1}
+
+
+def figure3(results, theory, path):
+    """Alumina-air steady voidage against velocity, +-2 std bars, the PBM and u_mb."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    records = steady_records(results, "alumina-air")
+    bubbling = bubbling_cases(results)
+    notes = []
+    if theory and theory.get("sweep"):
+        sw = theory["sweep"]
+        u = np.asarray(sw["U_eq"])
+        keep = u <= 0.016  # the paper's range is 4.5-12 mm/s; the curve is cut at 16 mm/s
+        ax.plot(u[keep] * MM, np.asarray(sw["eps"])[keep], "-", color="C0",
+                label=f"PBM U_eq(\u03b5), {theory.get('closure', '?')}")
+        if theory.get("u_mb") is not None:
+            ax.axvline(theory["u_mb"] * MM, color="C0", ls="--", lw=1,
+                       label=f"PBM u_mb = {theory['u_mb'] * MM:.3g} mm/s "
+                             f"(\u03b5_mb = {theory['eps_mb']:.3f})")
+            notes.append(f"PBM on {theory.get('closure')}: u_mb = {theory['u_mb'] * MM:.3g} mm/s, "
+                         f"eps_mb = {theory['eps_mb']:.4f}")
+        if theory.get("u_mb_rz") is not None:
+            ax.plot([theory["u_mb_rz"] * MM], [theory["eps_mb_rz"]], "D", mfc="none", color="C2",
+                    label="Foscolo-Gibilaro with Richardson-Zaki")
+    else:
+        notes.append("no theory/alumina-air.json, so no PBM curve")
+    ax.axvline(PAPER_AIR_U_MB * MM, color="C3", ls=":", lw=1)
+    ax.plot([PAPER_AIR_U_MB * MM], [PAPER_AIR_EPS_MB], "*", color="C3", ms=11,
+            label="paper, quoted: u_mb = 8.4 mm/s, \u03b5_mb = 0.543")
+    ax.plot([PAPER_AIR_U_9 * MM], [PAPER_AIR_EPS_9], "P", color="C3", ms=8,
+            label="paper, quoted: \u03b5 = 0.536 at 9.0 mm/s")
+    if records:
+        for is_bubbling, marker, color, label in (
+                (False, "s", "k", "DEM-CFD, homogeneous"),
+                (True, "^", "C1", "DEM-CFD, bubbling (regime record = 1)")):
+            sel = [r for r in records if (r["case"] in bubbling) == is_bubbling]
+            if not sel:
+                continue
+            x = [rd.record_velocity(r) * MM for r in sel]
+            y = [r["measured"] for r in sel]
+            err = [PAPER_FIG3_SIGMAS * ((r.get("details") or {}).get("eps_space_std") or 0.0)
+                   for r in sel]
+            ax.errorbar(x, y, yerr=err, fmt=marker, color=color, capsize=3, label=label)
+        notes.insert(0, "points: time-mean bed voidage of the alumina steady records "
+                     f"({', '.join(r['name'] for r in records)}); error bars \u00b12 standard "
+                     "deviations of the cell voidage below the surface (eps_space_std), as the "
+                     "paper's Fig. 3")
+    else:
+        _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
+                 "(alumina-2d-*) or --suite paper to produce it)")
+        notes.insert(0, "no alumina steady-voidage records in this results folder")
+    ax.set_xlim(3, 14)
+    ax.set_xlabel("inlet velocity U (mm/s)")
+    ax.set_ylabel("voidage \u03b5")
+    ax.set_title("Fig. 3: alumina-air steady voidage")
+    ax.legend(fontsize=6.5, loc="upper left")
+    ax.grid(True, alpha=0.3)
+    _save(fig, path)
+    return ("; ".join(notes) + ". Triangles mark runs whose regime record found bubbles. "
+            "Paper (quoted): u_mb = 8.4 mm/s, eps_mb = 0.543 (dotted line and star), and "
+            "eps = 0.536 measured at 9.0 mm/s (cross).")
+
+
+# --- Fig. 5 ------------------------------------------------------------------------------
+
+
+def figure5(results, theory, path):
+    """Rain-down interface speed against excess velocity, the fits, u_D and the model."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    records = results.get("cases", [])
+    notes = []
+    any_data = False
+    for quantity, marker, color, label in (
+            ("interface-speed-tracked", "o", "k", "DEM-CFD, tracked edge"),
+            ("interface-speed-paper", "s", "C1", "DEM-CFD, paper's method")):
+        sel = [r for r in records if r.get("quantity") == quantity
+               and r.get("measured") is not None
+               and isinstance((r.get("details") or {}).get("excess"), (int, float))]
+        if sel:
+            any_data = True
+            ax.plot([r["details"]["excess"] * MM for r in sel], [r["measured"] * MM for r in sel],
+                    marker, mfc="none" if marker == "s" else color, color=color, label=label)
+    fits = [r for r in records if r.get("case") == "rain-down-fit" and r.get("measured") is not None]
+    u_d_theory = None
+    for i, r in enumerate(fits):
+        details = r.get("details") or {}
+        slope = details.get("slope")
+        excess = details.get("excess") or []
+        u_d_theory = details.get("u_D_eq8", r.get("theory"))
+        if slope is None or not excess:
+            continue
+        if details.get("points", len(excess)) < MIN_FIT_POINTS:
+            notes.append(f"{r['quantity']}: no fit, only {details.get('points', len(excess))} "
+                         f"velocities detached (the fit needs {MIN_FIT_POINTS})")
+            continue
+        any_data = True
+        x = np.linspace(0.0, max(excess), 20)
+        color = "k" if "tracked" in r["quantity"] else "C1"
+        ax.plot(x * MM, (r["measured"] + slope * x) * MM, "-", color=color, lw=0.9,
+                label=f"fit {r['quantity']}: intercept {r['measured'] * MM:.3g} mm/s")
+        notes.append(f"{r['quantity']}: intercept {r['measured'] * MM:.4g} mm/s over "
+                     f"{len(excess)} velocities (R^2 = {details.get('r2', float('nan')):.4f})")
+    if u_d_theory is None and theory:
+        u_d_theory = theory.get("u_D_eps0")
+    if u_d_theory is not None:
+        ax.plot([0], [u_d_theory * MM], "D", color="C0", ms=8,
+                label=f"Eq. (8) u_D = {u_d_theory * MM:.3g} mm/s")
+    if theory and theory.get("rain_down_model") and theory.get("u_mf") is not None:
+        model = theory["rain_down_model"]
+        ax.plot((np.asarray(model["U"]) - theory["u_mf"]) * MM, _mm(model["speed"]), "-.",
+                color="C0", lw=1, label="model dynamic_shock_speed(U)")
+        notes.append(f"model curve against U - u_mf with u_mf = {theory['u_mf'] * MM:.3g} mm/s "
+                     "(theory/alumina-air.json)")
+    ax.plot([0], [PAPER_RAIN_FIT * MM], "*", color="C3", ms=11,
+            label="paper, quoted: fit intercept 37.7 mm/s")
+    ax.plot([0], [PAPER_RAIN_EQ8 * MM], "x", color="C3", ms=9,
+            label="paper, quoted: Eq. (8) 34.6 mm/s")
+    if not any_data:
+        _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
+                 "(rain-down-*) or --suite paper to produce it)")
+    ax.set_xlabel("excess velocity U - u_mf (mm/s)")
+    ax.set_ylabel("interface speed (mm/s)")
+    ax.set_xlim(left=-0.2)
+    ax.set_ylim(bottom=0)
+    ax.set_title("Fig. 5: rain-down shock speed")
+    ax.legend(fontsize=6.5, loc="center right")
+    ax.grid(True, alpha=0.3)
+    _save(fig, path)
+    head = ("Points: interface speed of each rain-down run against its excess velocity U - u_mf "
+            "(u_mf at the plug voidage, details.excess), by the tracked lower edge (filled) "
+            "and the paper's plug-thickness over detachment time (open); lines: the linear "
+            "fits of the rain-down-fit records, whose intercept is the measured u_D; diamond: "
+            "Eq. (8) at the plug voidage (theory)")
+    tail = (". Paper (quoted): fit intercept 37.7 mm/s (R^2 = 0.9754) and Eq. (8) 34.6 mm/s.")
+    return head + ("; " + "; ".join(notes) if notes else "") + tail
+
+
+# --- Trade, extremes, performance --------------------------------------------------------
+
+
+def trade_figure(base, entries, front, path):
+    """|error vs finest| (filled) and |error vs PBM| (open) against wall time, Pareto front."""
+    fig, ax = plt.subplots(figsize=FIG_SIZE)
+    usable = [e for e in entries if rd.trade_usable(e)]
+    knobs = []
+    for e in usable:
+        if e.get("knob") not in knobs:
+            knobs.append(e.get("knob"))
+    for k, knob in enumerate(knobs):
+        sel = [e for e in usable if e.get("knob") == knob]
+        color = f"C{k % 10}"
+        x = [e["wall_s"] for e in sel]
+        ax.plot(x, [abs(e["error_finest"]) * 100 for e in sel], "o", color=color,
+                label=f"{knob}: |error vs finest|")
+        pbm = [(e["wall_s"], abs(e["error_pbm"]) * 100) for e in sel
+               if isinstance(e.get("error_pbm"), (int, float))]
+        if pbm:
+            ax.plot(*zip(*pbm), "o", mfc="none", color=color, alpha=0.6)
+        for e in sel:
+            ax.annotate(rd.entry_label(e), (e["wall_s"], abs(e["error_finest"]) * 100),
+                        xytext=(4, 3), textcoords="offset points", fontsize=6)
+    if front:
+        ax.plot([e["wall_s"] for e in front], [abs(e["error_finest"]) * 100 for e in front],
+                "-", drawstyle="steps-post", color="0.3", lw=1.2, label="Pareto front")
+    ax.plot([], [], "o", mfc="none", color="0.4", label="open: |error vs PBM|")
+    if not usable:
+        _no_data(ax, f"no run of {base} finished")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.tick_params(axis="x", which="minor", labelsize=7)
+    ax.set_xlabel("wall time (s, log)")
+    ax.set_ylabel("|relative error| (%)")
+    ax.set_title(f"Speed-accuracy trade: {base}")
+    ax.legend(fontsize=6.5)
+    ax.grid(True, which="both", alpha=0.3)
+    _save(fig, path)
+
+
+EXTREME_COLORS = {"stable-accurate": "#2e7d32", "refused": "#1565c0", "stopped": "#ef6c00",
+                  "unstable-undetected": "#c62828"}
+
+
+def extremes_figure(entries, path):
+    """One bar per extremes run (wall time), coloured by its outcome."""
+    height = max(2.5, 0.28 * len(entries) + 1.2)
+    fig, ax = plt.subplots(figsize=(FIG_SIZE[0], height))
+    names = [e.get("case", "?") for e in entries]
+    walls = [e.get("wall_s") or 0.0 for e in entries]
+    colors = [EXTREME_COLORS.get(e.get("outcome"), "0.5") for e in entries]
+    y = np.arange(len(entries))
+    ax.barh(y, walls, color=colors)
+    ax.set_yticks(y, names, fontsize=7)
+    ax.invert_yaxis()
+    for outcome, color in EXTREME_COLORS.items():
+        ax.barh([0], [0], color=color, label=outcome)
+    ax.set_xlabel("wall time (s)")
+    ax.set_title("Stability at the extremes: outcome per run")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    _save(fig, path)
+
+
+def perf_figure(rows, peer, path):
+    """ns per particle-step per benchmark, with the peer's number as a separate bar."""
+    labels, values, colors = [], [], []
+    for r in rows:
+        if r["ns_per_particle_step"] is not None:
+            # the Google Benchmark options in the name (min_time, real_time) only in the table
+            labels.append("/".join(p for p in r["name"].split("/")
+                                   if not p.startswith("min_time:") and p != "real_time"))
+            values.append(r["ns_per_particle_step"])
+            colors.append("C0" if r["kind"] == "BM_dem_step" else "C1")
+    if peer and peer.get("peer_ns_per_particle_step") is not None:
+        labels.append(f"peer: {peer.get('peer', '?')} ({peer.get('scene', '?')})")
+        values.append(peer["peer_ns_per_particle_step"])
+        colors.append("C3")
+    fig, ax = plt.subplots(figsize=(FIG_SIZE[0] + 1.5, max(2.5, 0.35 * len(labels) + 1.2)))
+    y = np.arange(len(labels))
+    ax.barh(y, values, color=colors)
+    ax.set_yticks(y, labels, fontsize=7)
+    ax.invert_yaxis()
+    for yi, v in zip(y, values):
+        ax.text(v, yi, f" {v:.3g}", va="center", fontsize=7)
+    if not labels:
+        _no_data(ax, "no benchmark carries ns_per_particle_step")
+    ax.set_xlabel("ns per particle-step (lower is faster)")
+    ax.set_title("Performance")
+    _save(fig, path)

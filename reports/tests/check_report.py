@@ -1,0 +1,283 @@
+#!/usr/bin/python3
+"""Checks of reports/fluidbed_report.py against the fixture in reports/tests/fixture/.
+
+    /usr/bin/python3 reports/tests/check_report.py --check fixture|missing|bare --work DIR
+
+fixture: the full fixture (real quick-suite results plus synthetic trade/extremes/bench);
+missing: a folder without results.json must fail with a non-zero exit and a message;
+bare:    results.json alone (no cases, theory or optional parts) must still give every figure.
+Each check copies what it needs into DIR (which it empties first) and never touches the
+fixture. This checker imports nothing from the generator: its references are the fixture's
+JSON files and the rules stated in reports/README.md.
+"""
+
+import argparse
+import html.parser
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURE = os.path.join(HERE, "fixture")
+GENERATOR = os.path.join(os.path.dirname(HERE), "fluidbed_report.py")
+PYTHON = "/usr/bin/python3"  # the interpreter with NumPy and matplotlib (not pyenv's)
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"  # the first 8 bytes of every PNG file (PNG spec, 5.2)
+
+failures = []
+
+
+def check(condition, message):
+    """Record a failed assertion (and go on, so one run lists every failure)."""
+    if not condition:
+        failures.append(message)
+        print(f"FAIL: {message}")
+
+
+class TableParser(html.parser.HTMLParser):
+    """Rows of every <table id=...>, each {attrs, cells: {td class: text}}; and <ol> items."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables = {}
+        self.lists = {}
+        self.ids = set()
+        self._table = None
+        self._row = None
+        self._cell = None
+        self._list = None
+        self._item = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids.add(a["id"])
+        if tag == "table" and "id" in a:
+            self._table = a["id"]
+            self.tables[self._table] = []
+        elif tag == "tr" and self._table is not None:
+            self._row = {"attrs": a, "cells": {}, "order": []}
+        elif tag == "td" and self._row is not None:
+            self._cell = (a.get("class") or "").split()
+            self._text = []
+        elif tag == "ol" and "id" in a:
+            self._list = a["id"]
+            self.lists[self._list] = []
+        elif tag == "li" and self._list is not None:
+            self._item = a
+            self.lists[self._list].append(a)
+
+    def handle_endtag(self, tag):
+        if tag == "td" and self._cell is not None:
+            text = "".join(self._text).strip()
+            for cls in self._cell:
+                self._row["cells"][cls] = text
+            self._row["order"].append(text)
+            self._cell = None
+        elif tag == "tr" and self._row is not None:
+            if self._row["order"]:
+                self.tables[self._table].append(self._row)
+            self._row = None
+        elif tag == "table":
+            self._table = None
+        elif tag == "ol":
+            self._list = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._text.append(data)
+
+
+def run_generator(directory, out=None):
+    cmd = [PYTHON, GENERATOR, directory] + (["--out", out] if out else [])
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def fresh(work, name):
+    path = os.path.join(work, name)
+    if os.path.exists(path):
+        shutil.rmtree(path)
+    return path
+
+
+def assert_png(path):
+    # Reference: the brief's "every figure file exists and is a non-empty PNG".
+    ok = os.path.isfile(path) and os.path.getsize(path) > len(PNG_SIGNATURE)
+    if ok:
+        with open(path, "rb") as f:
+            ok = f.read(len(PNG_SIGNATURE)) == PNG_SIGNATURE
+    check(ok, f"{path} is not a non-empty PNG")
+
+
+def displayed_measured(record):
+    """The measured value as the README's display rule writes it: m/s shown in mm/s, 4
+    significant digits, an em dash when null."""
+    value = record.get("measured")
+    if value is None:
+        return "\u2014"
+    scale = 1e3 if record.get("unit") == "m/s" else 1.0
+    return f"{value * scale:.4g}"
+
+
+def independent_front(entries):
+    """Pareto front by a sweep (not the generator's pairwise test): sort by cost, keep a run
+    when its |error_finest| is below every cheaper run's; runs tied in cost and error are all
+    kept. Only runs with a measurement, a wall time and an error_finest take part."""
+    pts = [e for e in entries if e.get("outcome") != "refused" and e.get("measured") is not None
+           and isinstance(e.get("wall_s"), (int, float))
+           and isinstance(e.get("error_finest"), (int, float))]
+    pts.sort(key=lambda e: (e["wall_s"], abs(e["error_finest"])))
+    front, best = [], float("inf")
+    i = 0
+    while i < len(pts):
+        j = i
+        while j < len(pts) and pts[j]["wall_s"] == pts[i]["wall_s"]:
+            j += 1
+        group = pts[i:j]  # same cost; sorted by error, so group[0] has the least
+        least = abs(group[0]["error_finest"])
+        if least < best:
+            front += [e for e in group if abs(e["error_finest"]) == least]
+            best = least
+        i = j
+    return [(e["case"], e["knob"], e["value"]) for e in front]
+
+
+def check_fixture(work):
+    directory = fresh(work, "fixture-copy")
+    shutil.copytree(FIXTURE, directory)
+    proc = run_generator(directory)
+    check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
+    if proc.returncode != 0:
+        return
+    figures = os.path.join(directory, "report-figures")
+    # Reference: the brief, fig1-5 always, trade-<base>.png per base of fixture/trade,
+    # extremes.png and perf.png because the fixture has extremes/ and bench/.
+    with open(os.path.join(FIXTURE, "trade", "results.json"), encoding="utf-8") as f:
+        trade = json.load(f)["trade"]
+    bases = []
+    for e in trade:
+        if e["base"] not in bases:
+            bases.append(e["base"])
+    expected = ([f"fig{i}.png" for i in range(1, 6)] + [f"trade-{b}.png" for b in bases]
+                + ["extremes.png", "perf.png"])
+    for name in expected:
+        assert_png(os.path.join(figures, name))
+
+    with open(os.path.join(directory, "report.html"), encoding="utf-8") as f:
+        page = f.read()
+    # Reference: the brief's section list (report content, items 2-6).
+    for heading in ("Scorecard", "Speed-accuracy trade", "Stability at the extremes",
+                    "Performance", "Fig. 1", "Fig. 2", "Fig. 3", "Fig. 4", "Fig. 5"):
+        check(heading in page, f"report.html lacks '{heading}'")
+    # Reference: self-contained, the figures are embedded as data URIs.
+    check(page.count("data:image/png;base64,") >= len(expected),
+          "report.html does not embed every figure as a data URI")
+
+    parser = TableParser()
+    parser.feed(page)
+    # Reference: fixture/results.json "cases", in order, one row each.
+    with open(os.path.join(FIXTURE, "results.json"), encoding="utf-8") as f:
+        records = json.load(f)["cases"]
+    rows = parser.tables.get("scorecard", [])
+    check(len(rows) == len(records),
+          f"scorecard has {len(rows)} rows, results.json {len(records)} records")
+    for i, (row, record) in enumerate(zip(rows, records)):
+        check(row["attrs"].get("data-name") == record["name"],
+              f"scorecard row {i}: name {row['attrs'].get('data-name')} != {record['name']}")
+        check(row["cells"].get("case") == record["case"]
+              and row["cells"].get("quantity") == record["quantity"],
+              f"scorecard row {i}: case/quantity cells differ from {record['name']}")
+        check(row["cells"].get("measured") == displayed_measured(record),
+              f"scorecard row {i} ({record['name']}): measured "
+              f"{row['cells'].get('measured')!r} != {displayed_measured(record)!r}")
+        verdict = row["cells"].get("verdict", "")
+        want = "pass" if record["pass"] else "fail"
+        check(verdict.startswith(want) and row["attrs"].get("data-pass") == str(
+            bool(record["pass"])).lower(),
+              f"scorecard row {i} ({record['name']}): verdict {verdict!r}, record pass "
+              f"{record['pass']}")
+
+    # Reference: the Pareto front computed here from fixture/trade/results.json.
+    for base in bases:
+        entries = [e for e in trade if e["base"] == base]
+        items = parser.lists.get(f"pareto-{base}")
+        check(items is not None, f"no Pareto list for {base}")
+        if items is None:
+            continue
+        listed = [(a.get("data-case"), a.get("data-knob"), a.get("data-value")) for a in items]
+        want = independent_front(entries)
+        check(listed == want, f"Pareto front of {base}: listed {listed}, expected {want}")
+        # Reference: refused runs are in the table, not on the front.
+        refused = [e["case"] for e in entries if e.get("outcome") == "refused"]
+        table_cases = [r["order"][0] for r in parser.tables.get(f"trade-table-{base}", [])]
+        for case in refused:
+            check(case in table_cases, f"refused run {case} is missing from the {base} table")
+        check(len(table_cases) == len(entries),
+              f"trade table of {base} has {len(table_cases)} rows, fixture {len(entries)}")
+
+    # Reference: fixture/extremes/results.json has an "unstable-undetected" entry.
+    with open(os.path.join(FIXTURE, "extremes", "results.json"), encoding="utf-8") as f:
+        extremes = json.load(f)["extremes"]
+    if any(e["outcome"] == "unstable-undetected" for e in extremes):
+        check("unstable-banner" in parser.ids and "a bug" in page.lower(),
+              "no 'a bug' banner for the unstable-undetected extremes entry")
+    check(len(parser.tables.get("extremes-table", [])) == len(extremes),
+          "extremes table rows differ from fixture/extremes/results.json")
+    # Reference: fixture/bench/compare.json lists regressions above its threshold.
+    with open(os.path.join(FIXTURE, "bench", "compare.json"), encoding="utf-8") as f:
+        compare = json.load(f)
+    highlighted = [r for r in parser.tables.get("compare-table", [])
+                   if "highlight" in (r["attrs"].get("class") or "")]
+    check(len(highlighted) == len(compare["regressions"]),
+          f"{len(highlighted)} highlighted baseline rows, compare.json has "
+          f"{len(compare['regressions'])} regressions")
+
+
+def check_missing(work):
+    # Reference: the brief, "exit non-zero with a clear message if DIR/results.json is missing".
+    directory = fresh(work, "no-results")
+    os.makedirs(os.path.join(directory, "cases"))
+    proc = run_generator(directory)
+    check(proc.returncode != 0, "generator succeeded on a folder without results.json")
+    check("results.json" in proc.stderr, f"no message naming results.json: {proc.stderr!r}")
+    check(not os.path.exists(os.path.join(directory, "report.html")),
+          "report.html written for a folder without results.json")
+
+
+def check_bare(work):
+    # Reference: the brief, "never crash on a missing optional part"; figures always written.
+    directory = fresh(work, "bare")
+    os.makedirs(directory)
+    shutil.copy(os.path.join(FIXTURE, "results.json"), directory)
+    out = os.path.join(work, "bare-out")
+    proc = run_generator(directory, out)
+    check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
+    for i in range(1, 6):
+        assert_png(os.path.join(out, "report-figures", f"fig{i}.png"))
+    path = os.path.join(out, "report.html")
+    page = open(path, encoding="utf-8").read() if os.path.isfile(path) else ""
+    # Reference: the brief, a section with no data says "no data in this results folder".
+    for section in ("Speed-accuracy trade", "Stability at the extremes", "Performance"):
+        start = page.find(section)
+        check(start >= 0 and "no data in this results folder" in page[start:start + 2000],
+              f"section '{section}' does not say it has no data")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--check", choices=("fixture", "missing", "bare"), required=True)
+    parser.add_argument("--work", required=True, help="scratch folder for copies and output")
+    args = parser.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    {"fixture": check_fixture, "missing": check_missing, "bare": check_bare}[args.check](
+        args.work)
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    print(f"check {args.check}: all assertions hold")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
