@@ -5,12 +5,18 @@
 // forces held. Both report ns per particle-step. Both share one packed bed per scene (packing is
 // set-up, not timed). The ratio of the two is the coupling overhead.
 //
+// Counters: ns_per_particle_step and particles on both; on BM_coupled also coupling_interval and
+// fluid_share, the fraction of the timed wall time spent outside the DEM steps (voidage, drag
+// coefficients, fluid step, particle forces), from the CoupledRun's own fluid clock
+// (RunSummary::fluid_seconds, the same clock as summary.json's fluid_share).
+//
 // The paper's water-glass bed (15000 particles, 36 x 100 cells) takes ~10 min to pack. Set
 // FLUIDBED_BENCH_PARTICLES to pack a smaller bed in the same box and grid.
 #include "fluidbed/solver/coupled_run.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -33,11 +39,16 @@ fluidbed::CoupledRun& bed(const std::string& name) {
 void BM_coupled(benchmark::State& state, const std::string& name) {
   auto& run = bed(name);
   const int n = run.coupling_interval();
+  const double fluid0 = run.summary().fluid_seconds;
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) run.advance_to(run.time() + run.dt_cfd());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double steps = double(state.iterations()) * n * double(run.dem().size());
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["coupling_interval"] = n;
+  state.counters["particles"] = double(run.dem().size());
+  state.counters["fluid_share"] = wall > 0 ? (run.summary().fluid_seconds - fluid0) / wall : 0.0;
 }
 
 void BM_dem_only(benchmark::State& state, const std::string& name) {
@@ -47,6 +58,7 @@ void BM_dem_only(benchmark::State& state, const std::string& name) {
   const double steps = double(state.iterations()) * n * double(run.dem().size());
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["particles"] = double(run.dem().size());
 }
 
 const int registered = [] {

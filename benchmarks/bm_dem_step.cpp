@@ -7,6 +7,10 @@
 // unstable (water-glass at 1e-5 s: stiffest contact omega*dt = 3.1 > 1.94, the bed explodes
 // within 10 steps), in which case dt = dt_safety * limit / (Gershgorin bound of the bed's
 // highest frequency times dt), see DemSystem::ContactStats::bed_omega_dt.
+//
+// FLUIDBED_BENCH_PARTICLES packs a smaller bed in the same box (cached as <scene>-<N>.ckpt); the
+// full water-glass bed (15000) takes ~7 min to pack on one core. Below
+// DemConfig::parallel_min_particles (4096) the step runs serially, so threads:2 equals threads:1.
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/solver/dem/system.hpp"
@@ -19,17 +23,30 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 using namespace fluidbed::dem;
 
 namespace {
 
-std::string cache_path(const std::string& scene) {
+/// FLUIDBED_BENCH_PARTICLES, or 0 (the paper's count) when unset.
+int bench_particles() {
+  const char* env = std::getenv("FLUIDBED_BENCH_PARTICLES");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  const long n = std::strtol(env, &end, 10);
+  if (*end != '\0' || n < 1 || n > 10'000'000)
+    throw std::invalid_argument(std::string("FLUIDBED_BENCH_PARTICLES = '") + env +
+                                "' is not a particle count in [1, 10000000]");
+  return static_cast<int>(n);
+}
+
+std::string cache_path(const std::string& scene, int particles) {
   const char* env = std::getenv("FLUIDBED_DEM_CACHE");
   const std::string dir = env ? env : FLUIDBED_DEM_CACHE_DEFAULT;
   std::filesystem::create_directories(dir);
-  return dir + "/" + scene + ".ckpt";
+  return dir + "/" + scene + (particles > 0 ? "-" + std::to_string(particles) : "") + ".ckpt";
 }
 
 /// The settled bed of `scene`, at the benchmark dt (see above).
@@ -41,12 +58,13 @@ DemSystem& settled(const std::string& name) {
   DemConfig c = scene.config;
   c.allow_unstable_dt = true;  // the paper's water dt is beyond the limit; set below
   bed = std::make_unique<DemSystem>(c);
-  const std::string path = cache_path(name);
+  const int particles = bench_particles();
+  const std::string path = cache_path(name, particles);
   if (std::filesystem::exists(path)) {
     bed->load_checkpoint(path);
   } else {
     PackingOptions o;
-    o.n_particles = scene.n_particles;
+    o.n_particles = particles > 0 ? particles : scene.n_particles;
     o.radius = 0.5 * scene.diameter;
     pack_bed(*bed, o);
     bed->save_checkpoint(path);
