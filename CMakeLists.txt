@@ -41,6 +41,8 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
 if(NOT FLUIDBED_COMMIT)
   set(FLUIDBED_COMMIT "unknown")
 endif()
+# The Python that sees Debian's NumPy and matplotlib (a pyenv python3 on PATH does not).
+set(FLUIDBED_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with NumPy and matplotlib (reports/)")
 
 add_subdirectory(theory)
 add_subdirectory(solver)

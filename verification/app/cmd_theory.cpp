@@ -1,5 +1,6 @@
 // `fluidbed theory`: the Particle Bed Model for a preset or an explicit material, any closure.
 #include "subcommand.hpp"
+#include "theory_json.hpp"
 
 #include "fluidbed/theory/drag.hpp"
 #include "fluidbed/theory/pbm.hpp"
@@ -50,6 +51,56 @@ int list_closures() {
   return 0;
 }
 
+}  // namespace
+
+nlohmann::json theory_json(const theory::Material& m, const std::string& source,
+                           const std::string& closure, double eps0, int sweep) {
+  const theory::ParticleBed bed(m, closure, eps0);
+  const auto mb = bed.minimum_bubbling();
+  const auto rz = theory::foscolo_gibilaro_rz(m, eps0);
+  nlohmann::json j{
+      {"material", {{"source", source}, {"d", m.d}, {"rho_p", m.rho_p}, {"rho_f", m.rho_f},
+                    {"mu", m.mu}, {"Ar", m.archimedes()}}},
+      {"closure", closure},
+      {"eps0", eps0},
+      {"u_t", bed.u_t()},
+      {"u_mf", bed.u_mf()},
+      {"u_D_eps0", bed.u_D(eps0)},
+      {"u_K_eps0", bed.u_K(eps0)},
+      {"stability", kind_name(mb.kind)},
+      {"eps_mb", opt(mb.eps_mb)},
+      {"u_mb", opt(mb.u_mb)},
+      {"max_uK_over_uD", mb.max_uK_over_uD},
+      {"n_rz", rz.n},
+      {"u_t_rz", rz.u_t},
+      {"eps_mb_rz", opt(rz.point.eps_mb)},
+      {"u_mb_rz", opt(rz.point.u_mb)},
+  };
+  if (sweep > 0) {
+    // The curves the report draws: the equilibrium expansion and both wave speeds against
+    // eps (Figs. 1 and 3), and the rain-down model s(U) over (u_mf, 2 u_mf] (Fig. 5).
+    nlohmann::json sw{{"eps", nlohmann::json::array()}, {"U_eq", nlohmann::json::array()},
+                      {"u_K", nlohmann::json::array()}, {"u_D", nlohmann::json::array()}};
+    for (const auto& r : bed.sweep(sweep)) {
+      sw["eps"].push_back(r.eps);
+      sw["U_eq"].push_back(r.U_eq);
+      sw["u_K"].push_back(r.u_K);
+      sw["u_D"].push_back(r.u_D);
+    }
+    j["sweep"] = sw;
+    nlohmann::json rd{{"U", nlohmann::json::array()}, {"speed", nlohmann::json::array()}};
+    for (int i = 1; i <= sweep; ++i) {
+      const double U = bed.u_mf() * (1.0 + static_cast<double>(i) / sweep);
+      rd["U"].push_back(U);
+      rd["speed"].push_back(bed.dynamic_shock_speed(U));
+    }
+    j["rain_down_model"] = rd;
+  }
+  return j;
+}
+
+namespace {
+
 int run_theory(const TheoryOptions& o) {
   if (o.list) return list_closures();
   theory::Material m;
@@ -78,7 +129,7 @@ int run_theory(const TheoryOptions& o) {
   const auto mb = bed.minimum_bubbling();
   const auto rz = theory::foscolo_gibilaro_rz(m, eps0);
 
-  if (o.sweep > 0) {
+  if (o.sweep > 0 && !o.json) {
     std::printf("# closure %s, eps0 %.4f\n# eps U_eq[m/s] u_K[m/s] u_D[m/s]\n",
                 o.closure.c_str(), eps0);
     for (const auto& r : bed.sweep(o.sweep))
@@ -86,24 +137,7 @@ int run_theory(const TheoryOptions& o) {
     return 0;
   }
   if (o.json) {
-    nlohmann::json j{
-        {"material", {{"source", source}, {"d", m.d}, {"rho_p", m.rho_p}, {"rho_f", m.rho_f},
-                      {"mu", m.mu}, {"Ar", m.archimedes()}}},
-        {"closure", o.closure},
-        {"eps0", eps0},
-        {"u_t", bed.u_t()},
-        {"u_mf", bed.u_mf()},
-        {"u_D_eps0", bed.u_D(eps0)},
-        {"u_K_eps0", bed.u_K(eps0)},
-        {"stability", kind_name(mb.kind)},
-        {"eps_mb", opt(mb.eps_mb)},
-        {"u_mb", opt(mb.u_mb)},
-        {"max_uK_over_uD", mb.max_uK_over_uD},
-        {"n_rz", rz.n},
-        {"u_t_rz", rz.u_t},
-        {"eps_mb_rz", opt(rz.point.eps_mb)},
-        {"u_mb_rz", opt(rz.point.u_mb)},
-    };
+    const nlohmann::json j = theory_json(m, source, o.closure, eps0, o.sweep);
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -147,7 +181,7 @@ Subcommand theory_command() {
             sub.add_option("--eps0", o->eps0, "packed-bed voidage [-]");
             sub.add_option("--closure", o->closure, "drag closure (see --list-closures)");
             sub.add_flag("--json", o->json, "print one JSON object");
-            sub.add_option("--sweep", o->sweep, "print N rows of eps, U_eq, u_K, u_D");
+            sub.add_option("--sweep", o->sweep, "print N rows of eps, U_eq, u_K, u_D (with --json: add the curves to the object)");
             sub.add_flag("--list-closures", o->list, "list the registered drag closures");
             return [o] { return run_theory(*o); };
           }};

@@ -10,6 +10,7 @@ Subcommand run_command();
 Subcommand scene_command();
 Subcommand dem_command();
 Subcommand verify_command();
+Subcommand report_command();
 
 std::span<const Subcommand> subcommands() {
   static const std::array table{
@@ -18,6 +19,7 @@ std::span<const Subcommand> subcommands() {
       scene_command(),
       dem_command(),
       verify_command(),
+      report_command(),
   };
   return table;
 }

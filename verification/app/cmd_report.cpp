@@ -1,0 +1,69 @@
+// `fluidbed report DIR`: the validation report of a results folder (a `fluidbed verify` output,
+// quick or paper, with optional trade/, extremes/ and bench/ beside its results.json), written
+// into DIR as report.html and report-figures/*.png by reports/fluidbed_report.py. The report
+// reads result files only; this subcommand just runs it with the Python that has NumPy and
+// matplotlib (FLUIDBED_PYTHON, default /usr/bin/python3).
+#include "subcommand.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#ifndef FLUIDBED_REPORT_SCRIPT
+#define FLUIDBED_REPORT_SCRIPT "reports/fluidbed_report.py"
+#endif
+#ifndef FLUIDBED_PYTHON
+#define FLUIDBED_PYTHON "/usr/bin/python3"
+#endif
+
+namespace fluidbed::app {
+
+namespace {
+
+struct ReportOptions {
+  std::string dir;
+  std::string out;
+};
+
+int run_report(const ReportOptions& o) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(fs::path(o.dir) / "results.json"))
+    throw std::invalid_argument("fluidbed report: DIR = '" + o.dir +
+                                "' holds no results.json (give the --out folder of a "
+                                "`fluidbed verify` run)");
+  if (!fs::exists(FLUIDBED_REPORT_SCRIPT))
+    throw std::runtime_error(std::string("fluidbed report: the generator ") +
+                             FLUIDBED_REPORT_SCRIPT + " is missing");
+  std::vector<std::string> args{FLUIDBED_PYTHON, FLUIDBED_REPORT_SCRIPT, o.dir};
+  if (!o.out.empty()) {
+    args.push_back("--out");
+    args.push_back(o.out);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(FLUIDBED_PYTHON, argv.data());
+  throw std::runtime_error(std::string("fluidbed report: cannot run ") + FLUIDBED_PYTHON + ": " +
+                           std::strerror(errno) + " (install python3-numpy and python3-matplotlib: ci/setup.sh)");
+}
+
+}  // namespace
+
+Subcommand report_command() {
+  return {"report", "Validation report (HTML + PNG figures) of a results folder",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto o = std::make_shared<ReportOptions>();
+            sub.add_option("DIR", o->dir, "results folder of `fluidbed verify` (results.json)")
+                ->required();
+            sub.add_option("--out", o->out, "write the report here instead of DIR");
+            return [o] { return run_report(*o); };
+          }};
+}
+
+}  // namespace fluidbed::app
