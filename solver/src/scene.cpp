@@ -72,7 +72,8 @@ std::vector<Param> build_table() {
       flag("box.periodic_x", false, "periodic across the width instead of side walls"),
       flag("box.top_grid", true, "porous top grid at the box top: stops particles, not fluid"),
       flag("dem.allow_unstable_dt", false,
-           "run even when dem.dt exceeds the contact stability limit (stability studies)"),
+           "start even when dem.dt exceeds the packed bed's contact stability limit; the run "
+           "still stops where its contacts exceed the limit (stability studies)"),
       flag("fluid.enabled", true, "couple the fluid; false runs the DEM alone"),
       integer("fluid.nx", 36, 1, 4096, "fluid cells across the width (1: a 1D column)"),
       integer("fluid.ny", 100, 1, 65536, "fluid cells along the height"),

@@ -479,7 +479,10 @@ void FluidSolver::diagnose(const FluidStepInput& in, FluidStepReport& rep) const
   double outflow = 0.0;
   for (int i = 0; i < nx; ++i) outflow += area_y * eps_fy_new_[yface(i, ny)] * v_[yface(i, ny)];
   rep.outflow = outflow;
-  const double scale = std::max(std::abs(rep.inflow), std::abs(rep.storage));
+  // Scale: the larger of the inflow and the gross volume exchange sum_c |d eps/dt| Omega. The
+  // net storage alone vanishes when particles only move inside the domain (a batch suspension
+  // at zero inflow), which would turn a round-off imbalance into a huge "relative" one.
+  const double scale = std::max(std::abs(rep.inflow), rep.gross_storage);
   const double imbalance = rep.storage + rep.outflow - rep.inflow;
   rep.mass_balance_relative = scale > 0 ? std::abs(imbalance) / scale : std::abs(imbalance);
 
@@ -556,9 +559,14 @@ FluidStepReport FluidSolver::step(const FluidStepInput& in) {
   rep.step = step_count_;
   const double omega = grid_.cell_volume();
   rep.inflow = in.U_inlet * grid_.width * grid_.depth;
-  double storage = 0.0;
-  for (int c = 0; c < grid_.cells(); ++c) storage += (in.eps_new[c] - in.eps_old[c]) * omega / in.dt;
+  double storage = 0.0, gross = 0.0;
+  for (int c = 0; c < grid_.cells(); ++c) {
+    const double dV = (in.eps_new[c] - in.eps_old[c]) * omega / in.dt;
+    storage += dV;
+    gross += std::abs(dV);
+  }
   rep.storage = storage;
+  rep.gross_storage = gross;
 
   compute_face_voidage(in.eps_old, eps_fx_old_, eps_fy_old_);
   compute_face_voidage(in.eps_new, eps_fx_new_, eps_fy_new_);

@@ -114,6 +114,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
                 packing_.surface_height, packing_.converged ? "" : " (NOT settled: max_time hit)");
     std::printf("%s\n", stability_.to_text().c_str());
   }
+  monitor_contacts_ = cfg.allow_unstable_dt;
   const double bed_omega_dt = multi_contact_factor * stability_.measured_omega_dt;
   if (bed_omega_dt > stability_.omega_dt_allowed && !cfg.allow_unstable_dt)
     throw std::invalid_argument(
@@ -123,7 +124,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
         " > " + num(stability_.omega_dt_allowed) + " allowed (" +
         num(stability_.omega_dt_limit) + " is the velocity-Verlet limit); allowed range dem.dt <= " +
         num(cfg.dt * stability_.omega_dt_allowed / bed_omega_dt) +
-        " s, or a softer particles.E; dem.allow_unstable_dt = true runs it anyway");
+        " s, or a softer particles.E; dem.allow_unstable_dt = true starts it anyway and stops "
+        "where the contacts exceed the limit");
   if (!stability_.within_limit && !cfg.allow_unstable_dt)
     throw std::invalid_argument(
         "dem.dt = " + num(cfg.dt) + " s is beyond the contact stability limit: omega*dt = " +
@@ -238,11 +240,30 @@ void CoupledRun::interval_step() {
     ++summary_.fluid_steps;
     summary_.fluid_seconds += seconds_since(t0);
   }
+  if (monitor_contacts_) check_contacts_in_run();
   if (!frozen_) {
     dem_->run(interval_);
     summary_.dem_steps += interval_;
   }
   t_ += dt_cfd();
+}
+
+void CoupledRun::check_contacts_in_run() const {
+  // dem.allow_unstable_dt skips the start-up refusal (a packed bed may be beyond the limit
+  // while the fluidized bed it becomes is not), never the limit itself: the same test as the
+  // refusal, on the contacts of the moment, at every coupling interval.
+  const auto s = dem_->contact_stats();
+  const double bed_omega_dt = multi_contact_factor * s.max_omega_dt;
+  if (bed_omega_dt <= stability_.omega_dt_allowed) return;
+  std::ostringstream os;
+  os << "dem: unstable run: dem.dt = " << num(dem_->config().dt)
+     << " s is beyond the contact stability limit at t = " << num(t_) << " s (DEM step "
+     << summary_.dem_steps << "): stiffest contact omega*dt = " << num(s.max_omega_dt) << " x "
+     << num(multi_contact_factor) << " = " << num(bed_omega_dt) << " > "
+     << num(stability_.omega_dt_allowed)
+     << " allowed; dem.allow_unstable_dt lets a run start beyond the limit, the run stops when "
+        "its contacts are beyond it";
+  throw dem::DemInstability(os.str());
 }
 
 void CoupledRun::advance_to(double t_end) {

@@ -109,6 +109,7 @@ class CoupledRun {
 
  private:
   void interval_step();
+  void check_contacts_in_run() const;  ///< dem.allow_unstable_dt: stop where contacts exceed the limit
   void refresh_cell_fields();
   void write_vtk(const std::string& dir, int index) const;
 
@@ -127,6 +128,7 @@ class CoupledRun {
   std::vector<double> eps_, eps_old_, ux_, uy_, dpdx_, dpdy_;
   double eps_floor_ = 0, eps_ceiling_ = 1;  ///< fluid.eps_floor/ceiling, read once
   bool frozen_ = false;                     ///< particles.frozen, read once
+  bool monitor_contacts_ = false;           ///< dem.allow_unstable_dt: check_contacts_in_run()
   int interval_ = 1;
   double t_ = 0;
   cfd::FluidStepReport last_fluid_{};

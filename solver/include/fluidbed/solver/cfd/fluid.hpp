@@ -135,10 +135,11 @@ struct FluidStepReport {
   int iterations = 0;                ///< CG iterations (0 for the direct solver)
   double residual = 0;               ///< ||b - A p|| / ||b|| of the pressure equation [-]
   double max_abs_divergence = 0;     ///< max over cells of the continuity residual / Omega [1/s]
-  double mass_balance_relative = 0;  ///< |sum deps Omega/dt + out - in| / flux scale [-]
+  double mass_balance_relative = 0;  ///< |sum deps Omega/dt + out - in| / max(|in|, gross storage) [-]
   double inflow = 0;                 ///< volumetric inflow U_in * width * depth [m^3/s]
   double outflow = 0;                ///< volumetric outflow through the top, sum eps v area [m^3/s]
   double storage = 0;                ///< sum_c (eps_new - eps_old) Omega / dt [m^3/s]
+  double gross_storage = 0;          ///< sum_c |eps_new - eps_old| Omega / dt [m^3/s]
   double max_cfl = 0;                ///< max |u| dt/dx, |v| dt/dy over faces [-]
   double viscous_number = 0;         ///< mu dt (1/dx^2 + 1/dy^2) / (rho eps_min): stable < 1/2
   double exchange_force_x = 0;       ///< sum_f (S_f - B_f u_f) Omega, particles on fluid [N]
