@@ -4,6 +4,9 @@
 // voidage fields, case.json, log.txt). Exit status: 0 when every record has its expected outcome,
 // 1 when one does not, 2 when a case failed to run.
 #include "subcommand.hpp"
+#include "theory_json.hpp"
+
+#include "fluidbed/solver/scene.hpp"
 
 #include "fluidbed/verification/suites.hpp"
 
@@ -80,11 +83,12 @@ int run_one(const VerifyOptions& o) {
       co.checkpoint_every_s = o.checkpoint_every;
       co.rescore = o.rescore;
       const auto r = v::run_case(c, o.out, co);
+      auto num = [](const json& j) { return j.is_number() ? j.get<double>() : NAN; };
       for (const auto& rec : r.at("records"))
         std::printf("[record] %s: measured %.6g, theory %.6g, error %.3g (tol %.3g) %s\n",
-                    rec.at("name").get<std::string>().c_str(), rec.at("measured").get<double>(),
-                    rec.at("theory").get<double>(), rec.at("error").get<double>(),
-                    rec.at("tolerance").get<double>(), rec.at("pass").get<bool>() ? "PASS" : "FAIL");
+                    rec.at("name").get<std::string>().c_str(), num(rec.at("measured")),
+                    num(rec.at("theory")), num(rec.at("error")), num(rec.at("tolerance")),
+                    rec.at("pass").get<bool>() ? "PASS" : "FAIL");
       return 0;
     }
   std::fprintf(stderr, "fluidbed verify: no case '%s' in suite %s\n", o.only_case.c_str(),
@@ -121,6 +125,34 @@ pid_t spawn_case(const VerifyOptions& o, const std::string& name, const fs::path
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) throw std::runtime_error("fluidbed verify: cannot start a case process");
   return pid;
+}
+
+/// DIR/theory/<scene>.json: the PBM of each scene the runs used, on the runs' closure, at the
+/// mean packed voidage of that scene's runs, with its curves (the report's theory lines).
+void write_theory(const fs::path& out, const json& runs, const std::string& closure) {
+  constexpr int curve_points = 200;
+  std::map<std::string, std::pair<double, int>> eps0;  // scene -> (sum, count)
+  std::map<std::string, std::string> closures;
+  for (const auto& [name, run] : runs.items()) {
+    if (!run.contains("scene") || !run.contains("eps0")) continue;
+    auto& e = eps0[run.at("scene").get<std::string>()];
+    e.first += run.at("eps0").get<double>();
+    ++e.second;
+    closures[run.at("scene").get<std::string>()] = run.at("closure").get<std::string>();
+  }
+  if (eps0.empty()) return;
+  fs::create_directories(out / "theory");
+  for (const auto& [scene_name, e] : eps0) {
+    const auto s = scene::Scene::named(scene_name);
+    const theory::Material m{s.number("material.d"), s.number("material.rho_p"),
+                             s.number("material.rho_f"), s.number("material.mu")};
+    auto j = theory_json(m, "scene " + scene_name,
+                         closure.empty() ? closures[scene_name] : closure, e.first / e.second,
+                         curve_points);
+    j["eps0_source"] = "mean packed voidage of the " + std::to_string(e.second) +
+                       " runs of this scene in the suite";
+    std::ofstream(out / "theory" / (scene_name + ".json")) << j.dump(2) << '\n';
+  }
 }
 
 int run_suite(const VerifyOptions& o) {
@@ -198,7 +230,8 @@ int run_suite(const VerifyOptions& o) {
   }
   // Gather.
   std::vector<json> case_jsons;
-  json records = json::array(), runs = json::object();
+  std::map<std::string, json> by_name;
+  json records = json::array(), runs = json::object(), extremes = json::array();
   for (const auto& c : cases) {
     if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
       continue;
@@ -206,12 +239,13 @@ int run_suite(const VerifyOptions& o) {
     if (!fs::exists(cj)) {
       const std::string scenario = c.kind == v::Kind::column    ? "step-change"
                                    : c.kind == v::Kind::regime ? "regime"
+                                   : c.kind == v::Kind::extreme ? "extremes"
                                                                : "rain-down";
       records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
                          {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
                          {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},
                          {"tolerance_reason", "the case must run"}, {"pass", false},
-                         {"expected", "pass"}, {"wall_s", nullptr},
+                         {"expected", c.trade ? "info" : "pass"}, {"wall_s", nullptr},
                          {"run_error", errors.count(c.name) ? errors[c.name] : "no case.json"}});
       continue;
     }
@@ -219,9 +253,12 @@ int run_suite(const VerifyOptions& o) {
     std::ifstream(cj) >> j;
     for (const auto& r : j.at("records")) records.push_back(r);
     runs[c.name] = j.at("run");
+    if (j.contains("extreme")) extremes.push_back(j.at("extreme"));
+    by_name[c.name] = j;
     case_jsons.push_back(j);
   }
   for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
+  write_theory(out, runs, o.closure);
   // A regression (an expected pass that fails) is an error; an expected failure that now
   // passes is an improvement, reported so that its expectation can be updated.
   int mismatches = 0, improvements = 0, passed = 0;
@@ -230,7 +267,7 @@ int run_suite(const VerifyOptions& o) {
     const bool expected_pass = r.at("expected").get<std::string>() == "pass";
     passed += pass;
     if (expected_pass && !pass) ++mismatches;
-    if (!expected_pass && pass) ++improvements;
+    if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json res{{"suite", o.suite},
@@ -244,6 +281,8 @@ int run_suite(const VerifyOptions& o) {
            {"improvements", improvements},
            {"cases", records},
            {"runs", runs}};
+  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, errors);
+  if (o.suite == "extremes") res["extremes"] = extremes;
   std::ofstream(out / "results.json") << res.dump(2) << '\n';
   std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");
   for (const auto& r : records) {
@@ -257,6 +296,8 @@ int run_suite(const VerifyOptions& o) {
               "%d cases failed to run; %.0f s wall; %s\n",
               passed, records.size(), mismatches, improvements, failures_to_run, wall,
               (out / "results.json").c_str());
+  // A trade run that does not start (a knob beyond a limit) is one of the study's results.
+  if (o.suite == "trade") return mismatches ? 1 : 0;
   return failures_to_run ? 2 : (mismatches ? 1 : 0);
 }
 
@@ -266,8 +307,8 @@ Subcommand verify_command() {
   return {"verify", "Verification suites scored against the PBM (quick: CI scale; paper: Tables 1-2)",
           [](CLI::App& sub) -> std::function<int()> {
             auto o = std::make_shared<VerifyOptions>();
-            sub.add_option("--suite", o->suite, "quick (reduced scale, ~10 min on 2 cores) or paper")
-                ->check(CLI::IsMember({"quick", "paper"}));
+            sub.add_option("--suite", o->suite, "quick (CI scale, ~2-4 min on 2 cores), paper (Tables 1-2, a campaign), trade (speed-accuracy study), extremes (stability matrix)")
+                ->check(CLI::IsMember({"quick", "paper", "trade", "extremes"}));
             sub.add_option("--out", o->out, "output folder (results.json, cases/<case>/)");
             sub.add_option("--closure", o->closure,
                            "drag closure for every run and its PBM (default: the scenes')");

@@ -7,3 +7,19 @@ add_test(NAME "verify:quick-suite"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_quick_suite.py
                  $<TARGET_FILE:fluidbed> ${CMAKE_BINARY_DIR}/verify-quick)
 set_tests_properties("verify:quick-suite" PROPERTIES TIMEOUT 1500)
+
+# The trade study's table (error against the finest run of each knob) on synthetic case files.
+add_executable(verify_studies_tests main.cpp test_trade_table.cpp)
+target_link_libraries(verify_studies_tests PRIVATE fluidbed_verify_suites Catch2::Catch2)
+catch_discover_tests(verify_studies_tests TEST_PREFIX "verify:")
+
+# The stability matrix, reduced to its fast cases (the main job runs all of it): every case ends
+# refused, stopped or stable-and-accurate as declared, never unstable and undetected.
+add_test(NAME "verify:extremes-reduced"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes.py
+                 $<TARGET_FILE:fluidbed> ${CMAKE_BINARY_DIR}/verify-extremes
+                 dt-near-limit dt-beyond-limit dt-beyond-limit-forced paper-water-dt
+                 very-soft-contacts too-soft-contacts dilute-suspension voidage-ceiling-above-1
+                 voidage-floor-zero tiny-particles high-inlet-velocity-soft near-neutral-buoyancy
+                 density-ratio-one negative-diameter unknown-key)
+set_tests_properties("verify:extremes-reduced" PROPERTIES TIMEOUT 600)

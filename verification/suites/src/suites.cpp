@@ -8,6 +8,7 @@
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/pbm.hpp"
 #include "fluidbed/verification/scoring.hpp"
+#include "internal.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -28,7 +29,7 @@ namespace fluidbed::verification {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-namespace {
+namespace detail {
 
 std::string str(double x) { return theory::format_number(x); }
 
@@ -37,15 +38,78 @@ std::string str(double x) { return theory::format_number(x); }
 // Contacts do not set the fluidized equilibrium (drag balances the buoyant weight), which is
 // what every water record scores; the paper itself used "lower than realistic contact
 // parameters" for this reason.
-const std::vector<std::string> soft_water{"particles.E=1e7", "dem.E_wall=1e7", "dem.dt=5e-6"};
+extern const std::vector<std::string> soft_water{"particles.E=1e7", "dem.E_wall=1e7", "dem.dt=5e-6"};
 // Short fall, slow start: packing time grows with the fall height.
-const std::vector<std::string> short_fall{"packing.lattice_fill=0.5", "packing.random_speed=0.01"};
+extern const std::vector<std::string> short_fall{"packing.lattice_fill=0.5", "packing.random_speed=0.01"};
 
 std::vector<std::string> cat(std::initializer_list<std::vector<std::string>> parts) {
   std::vector<std::string> v;
   for (const auto& p : parts) v.insert(v.end(), p.begin(), p.end());
   return v;
 }
+
+json make_record(const CaseSpec& spec, const std::string& scenario, const std::string& quantity,
+                 const std::string& unit, const Score& s, std::optional<double> paper,
+                 const std::string& reason, double wall_s, json details) {
+  return json{{"name", spec.name + "/" + quantity},
+              {"case", spec.name},
+              {"scenario", scenario},
+              {"quantity", quantity},
+              {"unit", unit},
+              {"measured", s.measured},
+              {"theory", s.theory},
+              {"paper", paper ? json(*paper) : json(nullptr)},
+              {"error", s.error},
+              {"error_kind", s.relative ? "relative" : "absolute"},
+              {"tolerance", s.tolerance},
+              {"tolerance_reason", reason},
+              {"pass", s.pass},
+              {"wall_s", wall_s},
+              {"details", std::move(details)}};
+}
+
+scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
+  scene::Scene s = scene::Scene::named(spec.scene);
+  for (const auto& a : spec.sets) s.set(a);
+  if (!closure.empty()) s.set("fluid.closure=" + closure);
+  s.set("run.duration=" + str(spec.duration));
+  switch (spec.kind) {
+    case Kind::column:
+      if (spec.u2 > 0) {
+        s.set("inlet.times=0," + str(spec.t_step));
+        s.set("inlet.velocities=" + str(spec.u1) + "," + str(spec.u2));
+      } else {
+        s.set("inlet.times=0");
+        s.set("inlet.velocities=" + str(spec.u1));
+      }
+      break;
+    case Kind::regime:
+      s.set("inlet.times=0");
+      s.set("inlet.velocities=" + str(spec.U));
+      break;
+    case Kind::rain_down:
+      s.set("inlet.times=0," + str(spec.t_drop));
+      s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
+      break;
+    case Kind::extreme:
+      if (spec.U_pack > 0) {
+        s.set("inlet.times=0," + str(spec.t_drop));
+        s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
+      } else {
+        s.set("inlet.times=0");
+        s.set("inlet.velocities=" + str(spec.U));
+      }
+      break;
+  }
+  return s;
+}
+
+}  // namespace detail
+
+namespace {
+
+using namespace detail;
+
 
 // ------------------------------------------------------------------------------ quick suite
 
@@ -229,57 +293,12 @@ std::vector<CaseSpec> paper_cases() {
 
 // ------------------------------------------------------------------------------ records
 
-json make_record(const CaseSpec& spec, const std::string& scenario, const std::string& quantity,
-                 const std::string& unit, const Score& s, std::optional<double> paper,
-                 const std::string& reason, double wall_s, json details = json::object()) {
-  return json{{"name", spec.name + "/" + quantity},
-              {"case", spec.name},
-              {"scenario", scenario},
-              {"quantity", quantity},
-              {"unit", unit},
-              {"measured", s.measured},
-              {"theory", s.theory},
-              {"paper", paper ? json(*paper) : json(nullptr)},
-              {"error", s.error},
-              {"error_kind", s.relative ? "relative" : "absolute"},
-              {"tolerance", s.tolerance},
-              {"tolerance_reason", reason},
-              {"pass", s.pass},
-              {"wall_s", wall_s},
-              {"details", std::move(details)}};
-}
 
 struct Row {
   double t, U_in, H, eps_bed, eps_std, dp;
   double H_top = 0;  ///< mean top (y + R) of the highest W/d particles: a second surface measure
 };
 
-scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
-  scene::Scene s = scene::Scene::named(spec.scene);
-  for (const auto& a : spec.sets) s.set(a);
-  if (!closure.empty()) s.set("fluid.closure=" + closure);
-  s.set("run.duration=" + str(spec.duration));
-  switch (spec.kind) {
-    case Kind::column:
-      if (spec.u2 > 0) {
-        s.set("inlet.times=0," + str(spec.t_step));
-        s.set("inlet.velocities=" + str(spec.u1) + "," + str(spec.u2));
-      } else {
-        s.set("inlet.times=0");
-        s.set("inlet.velocities=" + str(spec.u1));
-      }
-      break;
-    case Kind::regime:
-      s.set("inlet.times=0");
-      s.set("inlet.velocities=" + str(spec.U));
-      break;
-    case Kind::rain_down:
-      s.set("inlet.times=0," + str(spec.t_drop));
-      s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
-      break;
-  }
-  return s;
-}
 
 /// Shifts a step schedule so that absolute time t0 becomes 0 (resume).
 void shift_schedule(scene::Scene& s, double t0) {
@@ -457,6 +476,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"dt_cfd", sum.dt_cfd},
                     {"coupling_interval", sum.coupling_interval},
                     {"voidage_method", s.text("fluid.voidage_method")},
+                    {"mode", s.text("particles.mode")},
                     {"closure", s.text("fluid.closure")},
                     {"particles", d.n_particles},
                     {"grid", {nx, ny}},
@@ -695,11 +715,14 @@ json analyse_rain_down(const CaseSpec& spec, const Driven& d, const theory::Part
 std::vector<CaseSpec> suite_cases(const std::string& suite) {
   if (suite == "quick") return quick_cases();
   if (suite == "paper") return paper_cases();
-  throw std::invalid_argument("unknown suite '" + suite + "'; allowed: quick, paper");
+  if (suite == "trade") return trade_cases();
+  if (suite == "extremes") return extreme_cases();
+  throw std::invalid_argument("suite = '" + suite + "' is unknown; allowed: quick, paper, trade, extremes");
 }
 
 json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o) {
   fs::create_directories(dir);
+  if (spec.kind == Kind::extreme) return run_extreme_case(spec, dir, o.closure);
   const scene::Scene s = build_scene(spec, o.closure);
   const theory::Material m{s.number("material.d"), s.number("material.rho_p"),
                            s.number("material.rho_f"), s.number("material.mu")};
@@ -723,9 +746,11 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
       out["extra"] = extra;
       break;
     }
+    case Kind::extreme: break;  // run_extreme_case above
   }
   for (auto& r : recs) r["run"] = d.run_info;
   apply_expectations(spec, recs);
+  if (spec.trade) out["run"]["particle_steps"] = double(d.n_particles) * spec.duration / s.number("dem.dt");
   out["records"] = recs;
   std::ofstream(fs::path(dir) / "case.json") << out.dump(2) << '\n';
   return out;
@@ -733,6 +758,14 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
 
 void apply_expectations(const CaseSpec& spec, json& records) {
   for (auto& r : records) {
+    if (spec.trade) {
+      // The trade study turns knobs to coarse settings on purpose: its records are measured
+      // and tabulated (trade_table), not expected to pass.
+      r["expected"] = "info";
+      r["expected_reason"] = "speed-accuracy trade run (" + spec.trade->knob + " = " +
+                             spec.trade->value + "): informational";
+      continue;
+    }
     r["expected"] = "pass";
     r["expected_reason"] = "";
     for (const auto& e : spec.expected)

@@ -4,8 +4,10 @@
 // the run uses (scoring.hpp). Case definitions and what each checks: suites.cpp and README.md.
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fluidbed::verification {
@@ -14,6 +16,38 @@ enum class Kind {
   column,     ///< 1D column: step from packed (Eq. 7), steady voidage, step from steady, final
   regime,     ///< 2D bed at one velocity: steady voidage and spread, bubbles tracked
   rain_down,  ///< plug against the top grid, velocity dropped: detachment-interface speed
+  extreme,    ///< a run at an edge of the parameter space: refused, stopped, or checked
+};
+
+/// One run of the speed-accuracy trade study (suite "trade"): which cost knob it turns from
+/// its group's base settings. Each knob is swept alone; its finest setting is the reference.
+struct TradeInfo {
+  std::string group;                 ///< base case, e.g. "water-step"
+  std::string knob = "base";         ///< "base", or dt, E, coupling_interval, grid, ...
+  std::string value;                 ///< the knob's setting as shown to users
+  std::optional<double> value_num;   ///< the same as a number, where it is one
+  /// Record quantities scored, each with the trade id it is reported under.
+  std::vector<std::pair<std::string, std::string>> quantities;
+  std::vector<std::string> finest_for;  ///< knobs whose sweep this run is the finest of
+};
+
+/// One run of the stability-at-the-extremes matrix (suite "extremes"). It ends in one of:
+/// "refused" (std::invalid_argument before any step), "stopped" (an instability detected
+/// during the run, with its message), "stable-accurate" (ran, sane, and the check holds) or
+/// "unstable-undetected" (ran without a message but insane or wrong: always a bug).
+struct ExtremeInfo {
+  enum class Check {
+    packed_at_rest,  ///< bed below u_mf: voidage stays at the packed eps0
+    batch_settling,  ///< dilute suspension at U = 0: particle speed vs U_eq(voidage seen)
+    steady_voidage,  ///< fluidized: mean voidage over the last 40 % vs eps_eq(U)
+    packs_at_grid,   ///< U >> u_t: the bed sits as a plug against the top grid
+  };
+  std::string edge;                  ///< what is extreme, one line
+  std::string expected_outcome;      ///< stable-accurate, refused or stopped
+  Check check = Check::packed_at_rest;
+  double tolerance = 0.02;           ///< relative, on the check
+  double U_over_umf = 0;             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
+  std::string reason;                ///< why this check and tolerance
 };
 
 /// The outcome a record is expected to have; the quick suite's test checks it.
@@ -46,9 +80,11 @@ struct CaseSpec {
   double U_pack = 0;               ///< velocity packing the bed against the top grid [m/s]
   double t_drop = 0;               ///< time of the drop to U [s]
   std::vector<Expectation> expected;  ///< records not listed are expected to pass
+  std::optional<TradeInfo> trade;      ///< suite "trade" only: records are informational
+  std::optional<ExtremeInfo> extreme;  ///< Kind::extreme only
 };
 
-/// Names: "quick" and "paper".
+/// Names: "quick", "paper", "trade" (speed-accuracy study) and "extremes" (stability matrix).
 std::vector<CaseSpec> suite_cases(const std::string& suite);
 
 struct CaseOptions {
@@ -67,6 +103,13 @@ nlohmann::json run_case(const CaseSpec& spec, const std::string& dir, const Case
 
 /// Records computed across cases (the rain-down fit of speed vs excess velocity).
 std::vector<nlohmann::json> aggregate_records(const std::vector<nlohmann::json>& cases);
+
+/// The trade study's table (results.json "trade"): one entry per run and trade id, with the
+/// error against the PBM and against the finest run of the knob's sweep. `errors`: cases that
+/// did not run (refused), by name, with their message.
+nlohmann::json trade_table(const std::vector<CaseSpec>& specs,
+                           const std::map<std::string, nlohmann::json>& case_jsons,
+                           const std::map<std::string, std::string>& errors);
 
 /// Applies the suite's expectations to a record list: sets "expected" and "expected_reason".
 void apply_expectations(const CaseSpec& spec, nlohmann::json& records);

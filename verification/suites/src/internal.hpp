@@ -1,0 +1,41 @@
+#pragma once
+// Pieces shared by the suite definitions (suites.cpp: quick, paper; studies.cpp: trade,
+// extremes): scene building, override sets and the record format.
+#include "fluidbed/solver/scene.hpp"
+#include "fluidbed/verification/scoring.hpp"
+#include "fluidbed/verification/suites.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fluidbed::verification::detail {
+
+/// A number as the shortest text that reads back to it (theory::format_number).
+std::string str(double x);
+/// Quick water contacts: E = 1e7 Pa, dt = 5e-6 s (see suites.cpp).
+extern const std::vector<std::string> soft_water;
+/// Short fall, slow start of the packing.
+extern const std::vector<std::string> short_fall;
+std::vector<std::string> cat(std::initializer_list<std::vector<std::string>> parts);
+
+/// One record of results.json (suites/README.md: Output).
+nlohmann::json make_record(const CaseSpec& spec, const std::string& scenario,
+                           const std::string& quantity, const std::string& unit, const Score& s,
+                           std::optional<double> paper, const std::string& reason, double wall_s,
+                           nlohmann::json details = nlohmann::json::object());
+
+/// The case's scene: shipped scene, overrides, closure, duration and inlet schedule.
+scene::Scene build_scene(const CaseSpec& spec, const std::string& closure);
+
+/// Kind::extreme: runs the case in this process and classifies its outcome (studies.cpp).
+nlohmann::json run_extreme_case(const CaseSpec& spec, const std::string& dir,
+                                const std::string& closure);
+
+std::vector<CaseSpec> trade_cases();
+std::vector<CaseSpec> extreme_cases();
+
+}  // namespace fluidbed::verification::detail
