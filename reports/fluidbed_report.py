@@ -230,52 +230,103 @@ def settings_change(entry, base_entry):
     """What a run changes against the base run's settings, e.g. 'dt=1e-05 (base 5e-06)'."""
     settings = entry.get("settings") or {}
     base_settings = (base_entry or {}).get("settings") or {}
-    changes = [f"{key}={rd.settings_text({key: value})[len(key) + 1:]} (base "
-               f"{rd.settings_text({key: base_settings.get(key)})[len(key) + 1:]})"
+    def shown(key, value):
+        return rd.settings_text({key: value})[len(key) + 1:]
+
+    changes = [f"{key}={shown(key, value)} (base "
+               + (f"{shown(key, base_settings[key])})" if key in base_settings
+                  else "not recorded)")
                for key, value in settings.items() if base_settings.get(key) != value]
     return ", ".join(changes) if changes else "the base settings"
 
 
-def recommendation_text(base, recs):
+MEASURE_WORDS = {  # what a budget is measured against, per error_measure()
+    "estimate": "estimated error against the all-finest run",
+    "finest": "error against the finest run of its own knob (these results carry no "
+              "error_estimate)",
+    "mixed": "estimated error against the all-finest run where the run has one, else error "
+             "against the finest run of its own knob",
+}
+ERROR_NAMES = {"estimate": "estimated error", "finest": "|error vs the finest of its knob|",
+               "mixed": "error"}
+
+
+def budget_text(budgets):
+    names = [f"{100 * b:.0f} %" for b in budgets]
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def recommendation_text(base, recs, base_entry, measure):
     """The plain-language recommendation of one base case, computed from `recs`.
 
-    Budgets that lead to the same run are merged into one sentence.
+    Returns [(budgets or None, case named or None, line)]: the first line describes the base
+    run; budgets that lead to the same run (or to none) are merged into one line.
     """
     lines = []
-    base_entry = recs[0]["base"] if recs else None
-    if base_entry is not None and isinstance(base_entry.get("wall_s"), (int, float)):
-        lines.append(f"Base run of {base}: {base_entry.get('case')} "
-                     f"({rd.fmt_seconds(base_entry['wall_s'])} wall; "
-                     f"{rd.settings_text(base_entry.get('settings'))}).")
+    error_name = ERROR_NAMES[measure]
+    base_point = recs[0]["base_point"] if recs else None
+    if base_entry is not None and not rd.trade_usable(base_entry):
+        lines.append((None, None, f"Base run of {base}: {base_entry.get('case')} did not "
+                      f"finish ({base_entry.get('outcome', 'no measurement')})."))
+    elif base_entry is not None:
+        text = (f"Base run of {base}: {base_entry.get('case')} "
+                f"({rd.fmt_seconds(base_entry['wall_s'])} wall; "
+                f"{rd.settings_text(base_entry.get('settings'))})")
+        if base_point is not None:
+            text += f"; its {error_name} is {rd.fmt_percent(base_point['error'])}"
+            if not base_point["estimated"]:
+                text += " (the largest over its knobs)"
+        lines.append((None, None, text + "."))
+    lines.append((None, None, f"Budgets are on the {MEASURE_WORDS[measure]}."))
     groups = []  # [(list of budgets, rec)], consecutive budgets with the same run merged
     for rec in recs:
-        if groups and groups[-1][1]["entry"] is rec["entry"]:
+        if groups and groups[-1][1]["point"] is rec["point"]:
             groups[-1][0].append(rec["budget"])
         else:
             groups.append(([rec["budget"]], rec))
     for budgets, rec in groups:
-        names = [f"{100 * b:.0f} %" for b in budgets]
-        budget = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
-        e = rec["entry"]
-        if e is None:
-            lines.append(f"Within {budget} of the finest run: no run of {base} is that close.")
+        budget = budget_text(budgets)
+        p = rec["point"]
+        if p is None:
+            names = [f"{100 * b:.0f} %" for b in budgets]
+            either = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
+            text = f"No run of this study is within {either}"
+            if base_point is not None:
+                text += (f": the base run's {error_name} is "
+                         f"{rd.fmt_percent(base_point['error'])}")
+            else:
+                text += ": the base run has no error to compare"
+            lines.append((budgets, None, text + "."))
             continue
-        text = (f"Within {budget} of the finest run: the cheapest run is {e.get('case')} "
-                f"({rd.entry_label(e)}), {rd.fmt_seconds(e['wall_s'])} wall, error vs the "
-                f"finest run {rd.fmt_percent(e['error_finest'])}")
-        if isinstance(e.get("error_pbm"), (int, float)):
-            text += f", vs the PBM {rd.fmt_percent(e['error_pbm'])}"
-        if rec["speedup"] is not None:
-            if e.get("is_base"):
-                text += "; that is the base run itself"
-            elif rec["speedup"] >= 1:
+        e = p["entry"]
+        text = (f"Within {budget}: the cheapest run is {p['case']} ({p['label']}), "
+                f"{rd.fmt_seconds(p['wall_s'])} wall, {error_name} {rd.fmt_percent(p['error'])}")
+        if (not p["is_base"] and p["estimated"]
+                and isinstance(e.get("error_finest"), (int, float))):
+            text += f" (vs the finest of its knob {rd.fmt_percent(e['error_finest'])})"
+        if p["error_pbm"] is not None:
+            text += f", vs the PBM {rd.fmt_percent(p['error_pbm'])}"
+        if p["is_base"]:
+            text += "; that is the base run itself"
+        elif rec["speedup"] is not None:
+            if rec["speedup"] >= 1:
                 text += f"; {rec['speedup']:.2f}x faster than the base run"
             else:
                 text += f"; {1 / rec['speedup']:.2f}x slower than the base run"
-        if not e.get("is_base"):
+        if not p["is_base"]:
             text += f". Settings: {settings_change(e, base_entry)}"
-        lines.append(text + ".")
+        lines.append((budgets, p["case"], text + "."))
     return lines
+
+
+MEASURE_NOTES = {
+    "finest": "These results carry no error_estimate (written before it existed): the front, "
+              "the plot and the budgets below use |error_finest|, which compares only runs of "
+              "the same knob.",
+    "mixed": "Only some of these runs carry an error_estimate; the others are ranked by "
+             "|error_finest|, so runs of different knobs are not all compared on the same "
+             "footing.",
+}
 
 
 def section_trade(directory, fig_dir, figure_files):
@@ -288,40 +339,66 @@ def section_trade(directory, fig_dir, figure_files):
         return "\n".join(parts)
     if data.get("synthetic"):
         parts.append(f'<p class="synthetic">{esc(data.get("synthetic_note", "synthetic data"))}</p>')
-    parts.append("<p>Errors: <b>error_finest</b> is relative to the finest run of the same "
-                 "knob's sweep (0 for the finest itself), <b>error_pbm</b> relative to the "
-                 "Particle Bed Model. The Pareto front is the set of runs that no other run "
-                 "beats in both wall time and |error_finest|.</p>")
-    for b_index, base in enumerate(rd.trade_bases(trade)):
+    parts.append(
+        "<p>Errors (all relative). <b>error_estimate</b> (column \"estimated error (all knobs "
+        "finest)\") is the run's estimated error against a run with <i>every</i> knob at its "
+        "finest setting, under the first-order model that the knobs' errors add: for a run "
+        "that turns knob K, |error_finest of the run| plus, for every other knob j, "
+        "|error_finest of the base run in knob j's sweep|; for the base run, the sum of its "
+        "|error_finest| over all knobs. It is relative to the finest settings this study "
+        "tried, not to a converged answer: what the finest settings themselves miss, and any "
+        "interaction between knobs, is not in it. <b>error_finest</b> (column \"error vs "
+        "finest of its knob\") is against the finest run of the same knob's sweep only (0 for "
+        "that run), so on its own it compares only runs of the same knob. <b>error_pbm</b> is "
+        "against the Particle Bed Model. The Pareto front (runs that no other run beats in "
+        "both wall time and estimated error), the plot and the recommendations use "
+        "error_estimate (|error_finest| for results without it). The base run is listed in "
+        "the table once per knob; everywhere else it counts once, as \"base\".</p>")
+    for base in rd.trade_bases(trade):
         entries = [e for e in trade if e.get("base", "?") == base]
-        front = rd.pareto_front(entries)
+        points = rd.trade_points(entries)
+        measure = rd.error_measure(points)
+        front = rd.pareto_front(points)
+        base_entry = rd.base_run(entries)
         safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in base)
         file_name = f"trade-{safe}.png"
         path = os.path.join(fig_dir, file_name)
-        rf.trade_figure(base, entries, front, path)
+        rf.trade_figure(base, points, front, measure, path)
         figure_files.append(file_name)
         parts.append(f"<h3>{esc(base)}</h3>")
-        parts.append(embed(path, f"{base}: |error vs the finest run| (filled) and |error vs "
-                           "the PBM| (open) against wall time; labels knob=value; the grey step "
-                           "line is the Pareto front. Refused runs are only in the table.",
-                           f"trade {base}"))
+        if measure in MEASURE_NOTES:
+            parts.append(f'<p class="nodata" id="measure-{esc(safe)}">{esc(MEASURE_NOTES[measure])}</p>')
+        y_text = ("estimated error against the all-finest run" if measure == "estimate"
+                  else "|error vs the finest run of its knob|" if measure == "finest"
+                  else "estimated error, else |error vs the finest of its knob|")
+        parts.append(embed(path, f"{base}: {y_text} (filled; the base run once, black) and "
+                           "|error vs the PBM| (open) against wall time; labels knob=value; "
+                           "the grey step line is the Pareto front. Refused runs are only in "
+                           "the table.", f"trade {base}"))
         parts.append("<p>Pareto front (cheapest first):</p>")
         parts.append(f'<ol class="pareto" id="pareto-{esc(safe)}" data-base="{esc(base)}">')
-        for e in front:
-            parts.append(f'<li data-case="{esc(e.get("case"))}" data-knob="{esc(e.get("knob"))}" '
-                         f'data-value="{esc(e.get("value"))}">{esc(e.get("case"))} '
-                         f"({esc(rd.entry_label(e))}): {esc(rd.fmt_seconds(e['wall_s']))}, "
-                         f"|error vs finest| {esc(rd.fmt_percent(abs(e['error_finest'])))}</li>")
+        for p in front:
+            parts.append(f'<li data-case="{esc(p["case"])}" data-knob="{esc(p["knob"])}" '
+                         f'data-value="{esc(p["entry"].get("value"))}">{esc(p["case"])} '
+                         f"({esc(p['label'])}): {esc(rd.fmt_seconds(p['wall_s']))}, "
+                         f"{esc(ERROR_NAMES[measure])} {esc(rd.fmt_percent(p['error']))}</li>")
         parts.append("</ol>")
-        parts.append("<p><b>Recommendation</b> (computed from these runs):</p><ul>")
-        for line in recommendation_text(base, rd.recommendations(entries)):
-            parts.append(f"<li>{esc(line)}</li>")
+        parts.append("<p><b>Recommendation</b> (computed from these runs):</p>")
+        parts.append(f'<ul class="recommendation" id="recommend-{esc(safe)}">')
+        recs = rd.recommendations(points, base_entry)
+        for budgets, case, line in recommendation_text(base, recs, base_entry, measure):
+            attrs = ""
+            if budgets is not None:
+                attrs = (f' data-budgets="{" ".join(f"{100 * b:g}" for b in budgets)}" '
+                         f'data-case="{esc(case or "")}"')
+            parts.append(f"<li{attrs}>{esc(line)}</li>")
         parts.append("</ul>")
         rows, classes = [], []
-        front_ids = {id(e) for e in front}
+        front_cases = {p["case"] for p in front}
         for e in entries:
             unit = e.get("unit", "")
             refused = e.get("outcome") == "refused"
+            estimate = e.get("error_estimate")
             rows.append([
                 esc(e.get("case")), esc(e.get("knob")), esc(e.get("value")),
                 "base" if e.get("is_base") else "", esc(e.get("quantity")),
@@ -329,15 +406,18 @@ def section_trade(directory, fig_dir, figure_files):
                 ("num", esc(rd.fmt_quantity(e.get("theory"), unit))), esc(rd.display_unit(unit)),
                 ("num", esc(rd.fmt_percent(e.get("error_pbm")))),
                 ("num", esc(rd.fmt_percent(e.get("error_finest")))),
+                ("num", esc(rd.fmt_percent(estimate if rd.has_error_estimate(e) else None))),
                 ("num", esc(rd.fmt_number(e.get("wall_s")))),
                 ("num", esc(rd.fmt_number(e.get("particle_steps")))),
                 esc(rd.settings_text(e.get("settings"))),
                 esc(("refused: " + str(e.get("message", ""))) if refused
                     else e.get("outcome", "ran")),
             ])
-            classes.append("front" if id(e) in front_ids else ("refused" if refused else ""))
+            on_front = rd.trade_usable(e) and e.get("case") in front_cases
+            classes.append("front" if on_front else ("refused" if refused else ""))
         parts.append(table(["case", "knob", "value", "", "quantity", "measured", "theory",
-                            "unit", "error vs PBM", "error vs finest", "wall (s)",
+                            "unit", "error vs PBM", "error vs finest of its knob",
+                            "estimated error (all knobs finest)", "wall (s)",
                             "particle-steps", "settings", "outcome"], rows,
                            f"trade-table-{safe}", classes))
     return "\n".join(parts)

@@ -228,14 +228,33 @@ def record_counts(results):
 
 # --- Speed-accuracy trade ----------------------------------------------------------------
 
-ERROR_BUDGETS = (0.01, 0.02, 0.05, 0.10)  # the brief's budgets vs the finest run: 1, 2, 5, 10 %
+ERROR_BUDGETS = (0.01, 0.02, 0.05, 0.10)  # budgets on the estimated error: 1, 2, 5, 10 %
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def has_error_estimate(entry):
+    """Whether a trade entry carries error_estimate (results written since it exists)."""
+    return _is_number(entry.get("error_estimate"))
+
+
+def trade_error(entry):
+    """The error a trade run is ranked by: `error_estimate` (its estimated error against a run
+    with every knob at its finest, non-negative) when it is a number, else |error_finest|
+    (older results, which only compare runs of the same knob); None when neither is known."""
+    if has_error_estimate(entry):
+        return float(entry["error_estimate"])
+    if _is_number(entry.get("error_finest")):
+        return abs(float(entry["error_finest"]))
+    return None
 
 
 def trade_usable(entry):
     """A trade entry that ran and can be placed on the cost-error plane."""
     return (entry.get("outcome", "ok") != "refused" and entry.get("measured") is not None
-            and isinstance(entry.get("wall_s"), (int, float))
-            and isinstance(entry.get("error_finest"), (int, float)))
+            and _is_number(entry.get("wall_s")) and trade_error(entry) is not None)
 
 
 def trade_bases(trade):
@@ -248,27 +267,67 @@ def trade_bases(trade):
     return bases
 
 
-def pareto_front(entries):
-    """Entries not dominated in (wall_s, |error_finest|), sorted by wall_s.
+def trade_points(entries):
+    """The runs of one base case on the cost-error plane, each counted once.
+
+    The base run appears once per knob (same `case`); it becomes one point labelled "base",
+    placed where its first usable entry is. Its error is the largest trade_error of its
+    entries: with error_estimate they are all equal; with older results (|error_finest|, one
+    per knob) the largest is the conservative choice. Returns dicts {case, knob, label,
+    wall_s, error, error_pbm, is_base, estimated (error comes from error_estimate), entry},
+    in the order of first appearance.
+    """
+    points, by_case = [], {}
+    for e in entries:
+        if not trade_usable(e):
+            continue
+        case = e.get("case")
+        if e.get("is_base") and case in by_case:
+            p = by_case[case]
+            p["error"] = max(p["error"], trade_error(e))
+            p["estimated"] = p["estimated"] and has_error_estimate(e)
+            continue
+        p = {"case": case, "knob": "base" if e.get("is_base") else e.get("knob"),
+             "label": "base" if e.get("is_base") else entry_label(e),
+             "wall_s": float(e["wall_s"]), "error": trade_error(e),
+             "error_pbm": e.get("error_pbm") if _is_number(e.get("error_pbm")) else None,
+             "is_base": bool(e.get("is_base")), "estimated": has_error_estimate(e), "entry": e}
+        points.append(p)
+        if e.get("is_base"):
+            by_case[case] = p
+    return points
+
+
+def error_measure(points):
+    """'estimate' when every point's error is an error_estimate, 'finest' when none is (older
+    results), 'mixed' otherwise: which error the front and the budgets of a base refer to."""
+    flags = {p["estimated"] for p in points}
+    if flags == {True}:
+        return "estimate"
+    if flags == {False}:
+        return "finest"
+    return "mixed" if flags else "estimate"
+
+
+def pareto_front(points):
+    """Points (from trade_points) not dominated in (wall_s, error), sorted by wall_s.
 
     A run dominates another when it is no slower and no less accurate, and strictly better in
     one of the two. Ties (same cost and error) are all kept.
     """
-    points = [e for e in entries if trade_usable(e)]
     front = []
     for a in points:
-        ca, ea = float(a["wall_s"]), abs(float(a["error_finest"]))
         dominated = False
         for b in points:
             if b is a:
                 continue
-            cb, eb = float(b["wall_s"]), abs(float(b["error_finest"]))
-            if cb <= ca and eb <= ea and (cb < ca or eb < ea):
+            if (b["wall_s"] <= a["wall_s"] and b["error"] <= a["error"]
+                    and (b["wall_s"] < a["wall_s"] or b["error"] < a["error"])):
                 dominated = True
                 break
         if not dominated:
             front.append(a)
-    front.sort(key=lambda e: (float(e["wall_s"]), abs(float(e["error_finest"]))))
+    front.sort(key=lambda p: (p["wall_s"], p["error"]))
     return front
 
 
@@ -300,23 +359,24 @@ def settings_text(settings):
     return ", ".join(parts)
 
 
-def recommendations(entries, budgets=ERROR_BUDGETS):
-    """For each error budget, the cheapest run within it (vs the finest run of its sweep).
+def recommendations(points, base_entry, budgets=ERROR_BUDGETS):
+    """For each error budget, the cheapest point (from trade_points) whose error is within it.
 
-    Returns a list of dicts {budget, entry (or None), speedup (base wall_s / entry wall_s, or
-    None), base (the base entry or None)}: data for the plain-language statement.
+    Ties in wall time go to the smaller error. Returns a list of dicts {budget, point (or
+    None), speedup (base wall_s / point wall_s, or None), base_point (the base run's point
+    or None)}: data for the plain-language statement.
     """
-    usable = [e for e in entries if trade_usable(e)]
-    base = base_run(entries)
-    base_wall = base.get("wall_s") if base else None
+    base_wall = base_entry.get("wall_s") if base_entry else None
+    base_point = next((p for p in points if p["is_base"]), None)
     out = []
     for budget in budgets:
-        within = [e for e in usable if abs(float(e["error_finest"])) <= budget]
-        best = min(within, key=lambda e: float(e["wall_s"])) if within else None
+        within = [p for p in points if p["error"] <= budget]
+        best = min(within, key=lambda p: (p["wall_s"], p["error"])) if within else None
         speedup = None
-        if best is not None and isinstance(base_wall, (int, float)) and float(best["wall_s"]) > 0:
-            speedup = float(base_wall) / float(best["wall_s"])
-        out.append({"budget": budget, "entry": best, "speedup": speedup, "base": base})
+        if best is not None and _is_number(base_wall) and best["wall_s"] > 0:
+            speedup = float(base_wall) / best["wall_s"]
+        out.append({"budget": budget, "point": best, "speedup": speedup,
+                    "base_point": base_point})
     return out
 
 

@@ -413,39 +413,48 @@ def figure5(results, theory, path):
 # --- Trade, extremes, performance --------------------------------------------------------
 
 
-def trade_figure(base, entries, front, path):
-    """|error vs finest| (filled) and |error vs PBM| (open) against wall time, Pareto front."""
+TRADE_Y_LABELS = {"estimate": "estimated error vs all-finest run (%)",
+                  "finest": "|error vs finest of its knob| (%)",
+                  "mixed": "estimated error, else |error vs finest| (%)"}
+
+
+def trade_figure(base, points, front, measure, path):
+    """Error (rd.trade_error, filled; the base run once, black) and |error vs PBM| (open)
+    against wall time, with the Pareto front. `points` and `front` come from rd.trade_points
+    and rd.pareto_front; `measure` from rd.error_measure names the y axis."""
     fig, ax = plt.subplots(figsize=FIG_SIZE)
-    usable = [e for e in entries if rd.trade_usable(e)]
     knobs = []
-    for e in usable:
-        if e.get("knob") not in knobs:
-            knobs.append(e.get("knob"))
-    for k, knob in enumerate(knobs):
-        sel = [e for e in usable if e.get("knob") == knob]
-        color = f"C{k % 10}"
-        x = [e["wall_s"] for e in sel]
-        ax.plot(x, [abs(e["error_finest"]) * 100 for e in sel], "o", color=color,
-                label=f"{knob}: |error vs finest|")
-        pbm = [(e["wall_s"], abs(e["error_pbm"]) * 100) for e in sel
-               if isinstance(e.get("error_pbm"), (int, float))]
+    for p in points:
+        if not p["is_base"] and p["knob"] not in knobs:
+            knobs.append(p["knob"])
+    groups = [(knob, f"C{k % 10}", [p for p in points if not p["is_base"] and p["knob"] == knob])
+              for k, knob in enumerate(knobs)]
+    groups.append(("base", "k", [p for p in points if p["is_base"]]))
+    for knob, color, sel in groups:
+        if not sel:
+            continue
+        x = [p["wall_s"] for p in sel]
+        ax.plot(x, [p["error"] * 100 for p in sel], "s" if knob == "base" else "o",
+                color=color, label="base run" if knob == "base" else knob)
+        pbm = [(p["wall_s"], abs(p["error_pbm"]) * 100) for p in sel if p["error_pbm"] is not None]
         if pbm:
-            ax.plot(*zip(*pbm), "o", mfc="none", color=color, alpha=0.6)
-        for e in sel:
-            ax.annotate(rd.entry_label(e), (e["wall_s"], abs(e["error_finest"]) * 100),
+            ax.plot(*zip(*pbm), "s" if knob == "base" else "o", mfc="none", color=color,
+                    alpha=0.6)
+        for p in sel:
+            ax.annotate(p["label"], (p["wall_s"], p["error"] * 100),
                         xytext=(4, 3), textcoords="offset points", fontsize=6)
     if front:
-        ax.plot([e["wall_s"] for e in front], [abs(e["error_finest"]) * 100 for e in front],
+        ax.plot([p["wall_s"] for p in front], [p["error"] * 100 for p in front],
                 "-", drawstyle="steps-post", color="0.3", lw=1.2, label="Pareto front")
     ax.plot([], [], "o", mfc="none", color="0.4", label="open: |error vs PBM|")
-    if not usable:
+    if not points:
         _no_data(ax, f"no run of {base} finished")
     ax.set_xscale("log")
     ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     ax.tick_params(axis="x", which="minor", labelsize=7)
     ax.set_xlabel("wall time (s, log)")
-    ax.set_ylabel("|relative error| (%)")
+    ax.set_ylabel(TRADE_Y_LABELS.get(measure, "relative error (%)"))
     ax.set_title(f"Speed-accuracy trade: {base}")
     ax.legend(fontsize=6.5)
     ax.grid(True, which="both", alpha=0.3)

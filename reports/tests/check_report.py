@@ -36,7 +36,8 @@ def check(condition, message):
 
 
 class TableParser(html.parser.HTMLParser):
-    """Rows of every <table id=...>, each {attrs, cells: {td class: text}}; and <ol> items."""
+    """Rows of every <table id=...>, each {attrs, cells: {td class: text}}; and the items of
+    every <ol id=...> and <ul id=...>, each its attributes plus "text"."""
 
     def __init__(self):
         super().__init__()
@@ -61,11 +62,12 @@ class TableParser(html.parser.HTMLParser):
         elif tag == "td" and self._row is not None:
             self._cell = (a.get("class") or "").split()
             self._text = []
-        elif tag == "ol" and "id" in a:
+        elif tag in ("ol", "ul") and "id" in a:
             self._list = a["id"]
             self.lists[self._list] = []
         elif tag == "li" and self._list is not None:
             self._item = a
+            self._item_text = []
             self.lists[self._list].append(a)
 
     def handle_endtag(self, tag):
@@ -81,12 +83,17 @@ class TableParser(html.parser.HTMLParser):
             self._row = None
         elif tag == "table":
             self._table = None
-        elif tag == "ol":
+        elif tag == "li" and self._item is not None:
+            self._item["text"] = "".join(self._item_text).strip()
+            self._item = None
+        elif tag in ("ol", "ul"):
             self._list = None
 
     def handle_data(self, data):
         if self._cell is not None:
             self._text.append(data)
+        if self._item is not None:
+            self._item_text.append(data)
 
 
 def run_generator(directory, out=None):
@@ -120,14 +127,40 @@ def displayed_measured(record):
     return f"{value * scale:.4g}"
 
 
-def independent_front(entries):
+BUDGETS = (0.01, 0.02, 0.05, 0.10)  # README: the 1/2/5/10 % budgets on the estimated error
+
+
+def independent_points(entries):
+    """The runs of one base on the cost-error plane, by the README's rules: only runs with a
+    measurement, a wall time and an error take part; the error is error_estimate where it is
+    a number, else |error_finest| (older results); the base run (is_base, once per knob under
+    one case name) counts once, with the largest of its errors."""
+    points = {}
+    for e in entries:
+        if e.get("outcome") == "refused" or e.get("measured") is None:
+            continue
+        if not isinstance(e.get("wall_s"), (int, float)):
+            continue
+        if isinstance(e.get("error_estimate"), (int, float)):
+            error = e["error_estimate"]
+        elif isinstance(e.get("error_finest"), (int, float)):
+            error = abs(e["error_finest"])
+        else:
+            continue
+        key = e["case"] if e.get("is_base") else (e["case"], e["knob"], e["value"])
+        if key in points:
+            points[key]["error"] = max(points[key]["error"], error)
+        else:
+            points[key] = {"case": e["case"], "knob": "base" if e.get("is_base") else e["knob"],
+                           "wall_s": e["wall_s"], "error": error,
+                           "is_base": bool(e.get("is_base"))}
+    return list(points.values())
+
+
+def independent_front(points):
     """Pareto front by a sweep (not the generator's pairwise test): sort by cost, keep a run
-    when its |error_finest| is below every cheaper run's; runs tied in cost and error are all
-    kept. Only runs with a measurement, a wall time and an error_finest take part."""
-    pts = [e for e in entries if e.get("outcome") != "refused" and e.get("measured") is not None
-           and isinstance(e.get("wall_s"), (int, float))
-           and isinstance(e.get("error_finest"), (int, float))]
-    pts.sort(key=lambda e: (e["wall_s"], abs(e["error_finest"])))
+    when its error is below every cheaper run's; runs tied in cost and error are all kept."""
+    pts = sorted(points, key=lambda p: (p["wall_s"], p["error"]))
     front, best = [], float("inf")
     i = 0
     while i < len(pts):
@@ -135,12 +168,47 @@ def independent_front(entries):
         while j < len(pts) and pts[j]["wall_s"] == pts[i]["wall_s"]:
             j += 1
         group = pts[i:j]  # same cost; sorted by error, so group[0] has the least
-        least = abs(group[0]["error_finest"])
+        least = group[0]["error"]
         if least < best:
-            front += [e for e in group if abs(e["error_finest"]) == least]
+            front += [p for p in group if p["error"] == least]
             best = least
         i = j
-    return [(e["case"], e["knob"], e["value"]) for e in front]
+    return [(p["case"], p["knob"]) for p in front]
+
+
+def check_recommendations(base, points, entries, items):
+    """Each budget's line names the cheapest run within it (computed here), with its speed-up
+    over the base run; or says plainly that no run is within it, with the base's error."""
+    base_walls = [e["wall_s"] for e in entries if e.get("is_base")
+                  and isinstance(e.get("wall_s"), (int, float)) and e.get("measured") is not None]
+    base_point = next((p for p in points if p["is_base"]), None)
+    for budget in BUDGETS:
+        tag = f"{100 * budget:g}"
+        lines = [a for a in items if tag in (a.get("data-budgets") or "").split()]
+        check(len(lines) == 1, f"{base}: {len(lines)} recommendation lines for {tag} %")
+        if len(lines) != 1:
+            continue
+        text, named = lines[0].get("text", ""), lines[0].get("data-case")
+        within = [p for p in points if p["error"] <= budget]
+        if not within:
+            check(named == "" and "no run of this study is within" in text.lower()
+                  and f"{tag} %" in text,
+                  f"{base} {tag} %: no run is within budget, but the line says {text!r}")
+            if base_point is not None:
+                check(f"{100 * base_point['error']:.2f} %" in text,
+                      f"{base} {tag} %: the line does not give the base run's error "
+                      f"{100 * base_point['error']:.2f} %: {text!r}")
+            continue
+        least = min((p["wall_s"], p["error"]) for p in within)
+        cheapest = {p["case"] for p in within if (p["wall_s"], p["error"]) == least}
+        check(named in cheapest and f" {named} " in f" {text} ",
+              f"{base} {tag} %: the line names {named!r} ({text!r}); the cheapest run within "
+              f"budget is {sorted(cheapest)}")
+        chosen = next((p for p in within if p["case"] == named), None)
+        if chosen is not None and not chosen["is_base"] and base_walls:
+            ratio = base_walls[0] / chosen["wall_s"]
+            speed = f"{ratio:.2f}x faster" if ratio >= 1 else f"{1 / ratio:.2f}x slower"
+            check(speed in text, f"{base} {tag} %: no '{speed}' in {text!r}")
 
 
 def check_fixture(work):
@@ -198,6 +266,11 @@ def check_fixture(work):
               f"scorecard row {i} ({record['name']}): verdict {verdict!r}, record pass "
               f"{record['pass']}")
 
+    # Reference: the brief keeps older results covered: the fixture must hold a base whose
+    # entries have no error_estimate (the fallback to |error_finest|) and one with it.
+    with_estimate = {e["base"] for e in trade if isinstance(e.get("error_estimate"), (int, float))}
+    check(with_estimate and set(bases) - with_estimate,
+          f"the fixture needs bases with and without error_estimate; with: {sorted(with_estimate)}")
     # Reference: the Pareto front computed here from fixture/trade/results.json.
     for base in bases:
         entries = [e for e in trade if e["base"] == base]
@@ -205,9 +278,27 @@ def check_fixture(work):
         check(items is not None, f"no Pareto list for {base}")
         if items is None:
             continue
-        listed = [(a.get("data-case"), a.get("data-knob"), a.get("data-value")) for a in items]
-        want = independent_front(entries)
+        listed = [(a.get("data-case"), a.get("data-knob")) for a in items]
+        points = independent_points(entries)
+        want = independent_front(points)
         check(listed == want, f"Pareto front of {base}: listed {listed}, expected {want}")
+        # Reference: the cheapest run within each budget, computed here from the same points.
+        recommend = parser.lists.get(f"recommend-{base}")
+        check(recommend is not None, f"no recommendation list for {base}")
+        if recommend is not None:
+            check_recommendations(base, points, entries, recommend)
+        # Reference: the table shows both errors; results without error_estimate (the
+        # fixture's older-format group) leave the estimate column empty but still render.
+        rows = parser.tables.get(f"trade-table-{base}", [])
+        for row, e in zip(rows, entries):
+            est = e.get("error_estimate")
+            want_est = f"{100 * est:.2f} %" if isinstance(est, (int, float)) else "\u2014"
+            check(row["order"][10] == want_est,
+                  f"{base} table, {e['case']}: estimated error {row['order'][10]!r} != "
+                  f"{want_est!r}")
+        if not any(isinstance(e.get("error_estimate"), (int, float)) for e in entries):
+            check(f"measure-{base}" in parser.ids,
+                  f"{base} has no error_estimate, but the report does not say so")
         # Reference: refused runs are in the table, not on the front.
         refused = [e["case"] for e in entries if e.get("outcome") == "refused"]
         table_cases = [r["order"][0] for r in parser.tables.get(f"trade-table-{base}", [])]

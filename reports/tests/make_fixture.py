@@ -123,6 +123,32 @@ def knob_factor(knob, value, base_value):
     raise ValueError(knob)
 
 
+# Bases whose entries get no error_estimate, as results written before it existed: the
+# report must fall back to |error_finest| for them.
+NO_ESTIMATE_BASES = ("rain-down-5",)
+
+
+def add_error_estimate(entries, knobs):
+    """error_estimate of one base's entries: the run's error against a run with every knob at
+    its finest, assuming the knobs' errors add. A run that turns knob K: |its error_finest|
+    plus, over every other knob j, |error_finest| of the base run in j's sweep; the base run:
+    that sum over all knobs. Null where an error_finest it needs is missing."""
+    base_abs = {}  # knob -> |error_finest| of the base run in that knob's sweep
+    for e in entries:
+        if e["is_base"] and e.get("error_finest") is not None:
+            base_abs[e["knob"]] = abs(e["error_finest"])
+    for e in entries:
+        if e.get("error_finest") is None:
+            e["error_estimate"] = None
+            continue
+        others = knobs if e["is_base"] else [k for k in knobs if k != e["knob"]]
+        if any(k not in base_abs for k in others):
+            e["error_estimate"] = None
+            continue
+        own = 0.0 if e["is_base"] else abs(e["error_finest"])
+        e["error_estimate"] = own + sum(base_abs[k] for k in others)
+
+
 def value_text(value):
     if isinstance(value, list):
         return "x".join(str(v) for v in value)
@@ -150,7 +176,8 @@ def synthetic_trade():
                 measured = spec["converged"] * (1.0 + err)
                 wall = round(spec["wall"] * cost, 3)
                 entry = {
-                    "case": case, "base": base, "knob": knob, "value": value_text(value),
+                    "case": case, "base": base, "knob": knob,
+                    "value": "base" if is_base else value_text(value),  # as trade_table writes
                     "value_num": value if isinstance(value, (int, float)) else None,
                     "is_base": is_base, "quantity": spec["quantity"], "unit": spec["unit"],
                     "measured": measured, "theory": spec["theory"],
@@ -175,6 +202,9 @@ def synthetic_trade():
                     entry["error_finest"] = ((entry["measured"] - finest["measured"])
                                              / finest["measured"])
             trade.extend(sweep)
+        if base in NO_ESTIMATE_BASES:
+            continue
+        add_error_estimate([e for e in trade if e["base"] == base], list(spec["knobs"]))
     for e in trade:
         if e["measured"] is None:
             continue
