@@ -107,19 +107,10 @@ std::vector<CaseSpec> trade_cases() {
     // water-step: the quick suite's glass column, shortened: fluidized at 1.2 mm/s, stepped to
     // 1.5 mm/s at 4 s (Fig. 2), 8 s. Base: E = 1e7 Pa, dt = 5e-6 s, automatic coupling
     // interval (20), 1 x 60 cells, exact voidage, planar, 1D, 2 mm / 600 particles.
-    CaseSpec c;
-    c.kind = Kind::column;
-    c.scene = "water-glass";
-    c.sets = cat({soft_water, short_fall,
-                  {"particles.count=600", "dem.box_width=2e-3", "dem.box_height=0.03",
-                   "fluid.nx=1", "fluid.ny=60", "box.periodic_x=true"}});
+    CaseSpec c = glass_column_case();
     c.doc = "trade: water column, step 1.2 -> 1.5 mm/s";
-    c.u1 = 1.2e-3;
-    c.u2 = 1.5e-3;
     c.t_step = 4.0;
     c.duration = 8.0;
-    c.steady_window = 1.0;
-    c.sample_interval = 0.02;
     const double E0 = 1e7, dt0 = 5e-6;
     add_group(v, c, "water-step",
               {{"surface-speed-from-steady", "water-step-rate"},
@@ -138,17 +129,9 @@ std::vector<CaseSpec> trade_cases() {
     // alumina-6: the quick suite's 2D alumina bed at 6 mm/s (below u_mb: homogeneous), 0.2 s,
     // steady voidage over [0.1, 0.2] s. Base: E = 1e8 Pa, dt = 5e-7 s (the paper's), automatic
     // interval, 10 x 40 cells, exact, planar, 2D, 1.5 mm / 1200 particles.
-    CaseSpec c;
-    c.kind = Kind::regime;
-    c.scene = "alumina-air";
-    c.sets = cat({short_fall, {"particles.count=1200", "dem.box_width=1.5e-3",
-                               "dem.box_height=0.01", "fluid.nx=10", "fluid.ny=40"}});
+    CaseSpec c = alumina_2d_case(6.0e-3);
     c.doc = "trade: 2D alumina bed at 6 mm/s";
-    c.U = 6.0e-3;
     c.duration = 0.2;
-    c.snapshot_from = 0.1;
-    c.snapshot_interval = 2e-3;
-    c.sample_interval = 2e-3;
     const double E0 = 1e8, dt0 = 5e-7;
     add_group(v, c, "alumina-6", {{"steady-voidage", "alumina-6-voidage"}},
               {"voidage_method", "fluid_dim"},
@@ -165,19 +148,8 @@ std::vector<CaseSpec> trade_cases() {
     // rain-down-5: the quick suite's 1D alumina plug dropped to 5 mm/s; the interface speed.
     // Base: E = 1e8 Pa, dt = 5e-7 s, automatic interval, 1 x 30 cells, exact, planar, 1D,
     // 0.7 mm / 300 particles.
-    CaseSpec c;
-    c.kind = Kind::rain_down;
-    c.scene = "alumina-air";
-    c.sets = cat({short_fall, {"particles.count=300", "dem.box_width=7e-4",
-                               "dem.box_height=0.006", "fluid.nx=1", "fluid.ny=30",
-                               "box.periodic_x=true"}});
+    CaseSpec c = rain_down_case(5.0e-3);
     c.doc = "trade: 1D alumina rain-down at 5 mm/s";
-    c.U_pack = 0.2;
-    c.t_drop = 0.06;
-    c.U = 5.0e-3;
-    c.duration = 0.36;
-    c.sample_interval = 1e-3;
-    c.snapshot_interval = 1e-3;
     const double E0 = 1e8, dt0 = 5e-7;
     add_group(v, c, "rain-down-5", {{"interface-speed-tracked", "rain-down-5-speed"}},
               {"voidage_method"},

@@ -84,15 +84,10 @@ scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
       }
       break;
     case Kind::regime:
-      s.set("inlet.times=0");
-      s.set("inlet.velocities=" + str(spec.U));
-      break;
     case Kind::rain_down:
-      s.set("inlet.times=0," + str(spec.t_drop));
-      s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
-      break;
     case Kind::extreme:
-      if (spec.U_pack > 0) {
+      // A rain-down (and an extreme case with U_pack) packs the bed first, then drops to U.
+      if (spec.kind == Kind::rain_down || spec.U_pack > 0) {
         s.set("inlet.times=0," + str(spec.t_drop));
         s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
       } else {
@@ -102,6 +97,58 @@ scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
       break;
   }
   return s;
+}
+
+
+// The quick suite's three case geometries, shared with the trade study (studies.cpp).
+
+CaseSpec glass_column_case() {
+  CaseSpec c;
+  c.kind = Kind::column;
+  c.scene = "water-glass";
+  c.sets = cat({soft_water, short_fall,
+                {"particles.count=600", "dem.box_width=2e-3", "dem.box_height=0.03",
+                 "fluid.nx=1", "fluid.ny=60", "box.periodic_x=true"}});
+  c.doc = "1D glass-water column: Eq. (7) from packed and from steady, steady voidage";
+  c.u1 = 1.2e-3;
+  c.u2 = 1.5e-3;
+  c.t_step = 5.0;
+  c.duration = 10.0;
+  c.steady_window = 1.0;
+  c.sample_interval = 0.02;
+  return c;
+}
+
+CaseSpec alumina_2d_case(double U) {
+  CaseSpec c;
+  c.kind = Kind::regime;
+  c.scene = "alumina-air";
+  c.sets = cat({short_fall, {"particles.count=1200", "dem.box_width=1.5e-3",
+                             "dem.box_height=0.01", "fluid.nx=10", "fluid.ny=40"}});
+  c.doc = "2D alumina-air bed: regime vs the PBM's u_mb";
+  c.U = U;
+  c.duration = 0.25;
+  c.snapshot_from = 0.1;
+  c.snapshot_interval = 2e-3;
+  c.sample_interval = 2e-3;
+  return c;
+}
+
+CaseSpec rain_down_case(double U) {
+  CaseSpec c;
+  c.kind = Kind::rain_down;
+  c.scene = "alumina-air";
+  c.sets = cat({short_fall, {"particles.count=300", "dem.box_width=7e-4",
+                             "dem.box_height=0.006", "fluid.nx=1", "fluid.ny=30",
+                             "box.periodic_x=true"}});
+  c.doc = "1D alumina plug against the top grid: dynamic-shock (rain-down) speed";
+  c.U_pack = 0.2;
+  c.t_drop = 0.06;
+  c.U = U;
+  c.duration = 0.36;
+  c.sample_interval = 1e-3;
+  c.snapshot_interval = 1e-3;
+  return c;
 }
 
 }  // namespace detail
@@ -129,20 +176,8 @@ std::vector<CaseSpec> quick_cases() {
     // u1 = u_mf(eps0 measured)), steady at 1.2 mm/s over [4, 5] s (eps vs eps_eq), stepped to
     // u2 = 1.5 mm/s at 5 s (Eq. 7 from steady, Fig. 2: u1 = U_eq(measured eps)), final voidage
     // over [9, 10] s vs eps_eq(1.5 mm/s).
-    CaseSpec c;
+    CaseSpec c = glass_column_case();
     c.name = "glass-column";
-    c.kind = Kind::column;
-    c.scene = "water-glass";
-    c.sets = cat({soft_water, short_fall,
-                  {"particles.count=600", "dem.box_width=2e-3", "dem.box_height=0.03",
-                   "fluid.nx=1", "fluid.ny=60", "box.periodic_x=true"}});
-    c.doc = "1D glass-water column: Eq. (7) from packed and from steady, steady voidage";
-    c.u1 = 1.2e-3;
-    c.u2 = 1.5e-3;
-    c.t_step = 5.0;
-    c.duration = 10.0;
-    c.steady_window = 1.0;
-    c.sample_interval = 0.02;
     // Measured with the DEM of cd9ffee: from packed 0.622 vs 0.623 mm/s (-0.2 %; top particles
     // 0.645, +3.5 %): pass. With the DEM of 697138c it was 0.663 (+6.3 %): a single column
     // realisation scatters by ~5 % here (u_mf is steep in eps0), so this record sits near its
@@ -181,38 +216,16 @@ std::vector<CaseSpec> quick_cases() {
   // bubbling: bubbles = connected cells with eps > min(eps_mean + 0.15, 0.8), >= 2 cells,
   // tracked over snapshots every 2 ms, rising >= 1 cell over >= 3 snapshots; >= 2 such tracks.
   for (double U : {5.0e-3, 12.0e-3}) {
-    CaseSpec c;
+    CaseSpec c = alumina_2d_case(U);
     c.name = U < 1e-2 ? "alumina-2d-5.0" : "alumina-2d-12.0";
-    c.kind = Kind::regime;
-    c.scene = "alumina-air";
-    c.sets = cat({short_fall, {"particles.count=1200", "dem.box_width=1.5e-3",
-                               "dem.box_height=0.01", "fluid.nx=10", "fluid.ny=40"}});
-    c.doc = "2D alumina-air bed: regime vs the PBM's u_mb";
-    c.U = U;
-    c.duration = 0.25;
-    c.snapshot_from = 0.1;
-    c.snapshot_interval = 2e-3;
-    c.sample_interval = 2e-3;
     v.push_back(c);
   }
   // rain-down: 300 alumina particles in a periodic 1D air column 0.7 mm (10 d) wide, 6 mm high,
   // 30 cells. 0.2 m/s (above u_t = 0.127 m/s) for 0.06 s packs the bed against the top grid;
   // then the velocity drops to U between u_mf and 2 u_mf and the plug's lower edge is tracked.
   for (double U : {4.2e-3, 5.0e-3, 6.0e-3, 7.0e-3}) {
-    CaseSpec c;
+    CaseSpec c = rain_down_case(U);
     c.name = "rain-down-" + str(U * 1e3);
-    c.kind = Kind::rain_down;
-    c.scene = "alumina-air";
-    c.sets = cat({short_fall, {"particles.count=300", "dem.box_width=7e-4",
-                               "dem.box_height=0.006", "fluid.nx=1", "fluid.ny=30",
-                               "box.periodic_x=true"}});
-    c.doc = "1D alumina plug against the top grid: dynamic-shock (rain-down) speed";
-    c.U_pack = 0.2;
-    c.t_drop = 0.06;
-    c.U = U;
-    c.duration = 0.36;
-    c.sample_interval = 1e-3;
-    c.snapshot_interval = 1e-3;
     for (const char* q : {"interface-speed-tracked", "interface-speed-paper"})
       c.expected.push_back({q, false, rain_down_expected_fail});
     v.push_back(c);
