@@ -9,3 +9,7 @@ add_test(NAME "cli:scene-reference-up-to-date"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_reference.cmake)
 add_test(NAME "cli:scene-errors"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_errors.py $<TARGET_FILE:fluidbed>)
+# `fluidbed report DIR` on the report fixture (the generator itself is tested in reports/).
+add_test(NAME "cli:report"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_report_cli.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_SOURCE_DIR}/reports/tests/fixture ${CMAKE_CURRENT_BINARY_DIR}/report-cli)
