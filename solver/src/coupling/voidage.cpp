@@ -107,6 +107,8 @@ CellWeights::CellWeights(const CellGrid& grid, VoidageMethod method, double max_
   span_y_ = std::max(method == VoidageMethod::kernel ? std::min(2, grid.ny) : 1,
                      reach(2 * max_radius, grid.dy(), grid.ny));
   slots_ = static_cast<std::size_t>(span_x_ * span_y_);
+  // The kernel always writes its 2 x 2 hat (folded onto one cell where nx or ny is 1).
+  if (method == VoidageMethod::kernel) slots_ = std::max(slots_, kernel_slots);
 }
 
 void CellWeights::update(std::span<const double> x, std::span<const double> y,
@@ -159,6 +161,7 @@ void CellWeights::exact_weights(std::size_t i, double xi, double yi, double R) {
 }
 
 void CellWeights::kernel_weights(std::size_t i, double xi, double yi) {
+  static_assert(kernel_slots == 4, "the hat below writes 2 x 2 weights");
   // Linear hat around cell centres: fractional centre index s = x/h - 1/2.
   const auto hat = [](double pos, double h, int n, bool periodic, std::array<int, 2>& idx,
                       std::array<double, 2>& w) {

@@ -118,3 +118,28 @@ TEST_CASE("voidage method names are validated", "[voidage][errors]") {
   CHECK_THROWS_WITH(parse_voidage_method("centroid"),
                     Catch::Contains("fluid.voidage_method") && Catch::Contains("kernel"));
 }
+
+TEST_CASE("kernel weights in a 1D column: no write past a particle's slots", "[voidage]") {
+  // nx = 1: the 2 x 2 hat folds onto one column. Before the fix the hat wrote 4 weights into
+  // 2 slots per particle (a heap overflow found by the trade study's 1D kernel runs). With
+  // several particles the solid volume must still be conserved exactly and each particle's
+  // weights must sum to one (partition of unity).
+  const CellGrid grid{1, 60, 0.002, 0.03, 2e-4, true};
+  const double R = 1e-4;
+  CellWeights w(grid, VoidageMethod::kernel, R);
+  CHECK(w.slots() >= 4);
+  std::vector<double> x, y, r;
+  for (int k = 0; k < 50; ++k) {
+    x.push_back(1e-3 + 1e-5 * k);
+    y.push_back(2e-4 + 5.3e-4 * k);
+    r.push_back(R);
+  }
+  w.update(x, y, r);
+  std::vector<double> ones(60, 1.0);
+  for (std::size_t k = 0; k < x.size(); ++k) CHECK(w.at_particle(k, ones) == Approx(1.0).epsilon(1e-14));
+  std::vector<double> eps;
+  w.voidage(r, 1e-6, 1.0, eps);
+  double solid = 0;
+  for (double e : eps) solid += (1 - e) * grid.cell_volume();
+  CHECK(solid == Approx(50 * 4.0 / 3.0 * pi * R * R * R).epsilon(1e-12));
+}

@@ -80,6 +80,7 @@ class CellWeights {
 
   CellGrid grid_;
   VoidageMethod method_;
+  static constexpr std::size_t kernel_slots = 4;  ///< the linear hat's 2 x 2 cells
   std::size_t slots_;
   int span_x_, span_y_;  ///< cells a sphere can touch per direction
   std::vector<int> cell_;
