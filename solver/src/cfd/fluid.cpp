@@ -226,7 +226,24 @@ void FluidSolver::initialise_hydrostatic(std::span<const double> eps, double U_i
 // ---------------------------------------------------------------------------------------------
 // Momentum predictor: A_f and u*_f = R_f / A_f for every solved face (Eq. 5).
 
+double FluidSolver::explicit_weight(double m_e, double m_w, double m_n, double m_s, double hx,
+                                    double hy, double eps_f) const {
+  const double mu = props_.mu, dx = grid_.dx(), dy = grid_.dy();
+  return half * ((std::abs(m_e) + std::abs(m_w)) / hx + (std::abs(m_n) + std::abs(m_s)) / hy) +
+         2.0 * eps_f * mu * (1.0 / (dx * dx) + 1.0 / (dy * dy));
+}
+
+void FluidSolver::track_stability(double explicit_w, double inertia, double drag, char dir, int i,
+                                  int j) {
+  // The explicit update keeps every coefficient non-negative, hence stays bounded, while
+  // E_f <= rho eps_f/dt + B_f/2 (E_f: the explicit convection and diffusion weights of the
+  // face): the implicit drag B_f relaxes the classic CFL and viscous limits inside a bed.
+  const double sigma = explicit_w / (inertia + half * drag);
+  if (sigma > stability_.number) stability_ = {sigma, dir, i, j};
+}
+
 void FluidSolver::assemble_momentum(const FluidStepInput& in) {
+  stability_ = {};
   const int nx = grid_.nx, ny = grid_.ny, nxf = grid_.x_faces_per_row();
   const double dx = grid_.dx(), dy = grid_.dy(), dt = in.dt;
   const double rho = props_.rho, mu = props_.mu;
@@ -279,6 +296,8 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
       const double r = rho * eps_fx_old_[f] * uf / dt - conv + visc + s_pv;
       a_u_[f] = a;
       ustar_[f] = r / a;
+      track_stability(explicit_weight(m_e, m_w, m_n, m_s, dx, dy, eps_fx_old_[f]),
+                      rho * eps_fx_old_[f] / dt, b_pv, 'x', i, j);
     }
 
   // y-momentum on y-faces j = 1..ny (j = 0 is the prescribed inlet).
@@ -340,6 +359,8 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
                        rho * eps_fy_new_[f] * gravity_y + s_pv;
       a_v_[f] = a;
       vstar_[f] = r / a;
+      track_stability(explicit_weight(m_e, m_w, m_n, m_s, dx, hy, eps_fy_old_[f]),
+                      rho * eps_fy_old_[f] / dt, b_pv, 'y', i, j);
     }
 }
 
@@ -490,6 +511,10 @@ void FluidSolver::diagnose(const FluidStepInput& in, FluidStepReport& rep) const
   for (double u : u_) cfl = std::max(cfl, std::abs(u) * dt / dx);
   for (double v : v_) cfl = std::max(cfl, std::abs(v) * dt / dy);
   rep.max_cfl = cfl;
+  rep.explicit_stability = stability_.number;
+  rep.explicit_stability_face = stability_.dir;
+  rep.explicit_stability_i = stability_.i;
+  rep.explicit_stability_j = stability_.j;
   const double eps_min = *std::min_element(in.eps_old.begin(), in.eps_old.end());
   rep.viscous_number =
       props_.mu * dt * (1.0 / (dx * dx) + 1.0 / (dy * dy)) / (props_.rho * eps_min);
@@ -550,6 +575,13 @@ void FluidSolver::check_result() const {
       throw std::runtime_error(prefix() + "pressure p at " + cell_name(ci % nx, ci / nx) + " = " +
                                number(p_[c]) + " is not finite");
     }
+}
+
+double FluidSolver::max_stable_dt(double U) const {
+  // The explicit number of a particle-free face (eps = 1, B = 0) in a flow U along y; the
+  // outlet face, whose momentum control volume is half a cell tall, is the strictest.
+  const double dx = grid_.dx(), dy = grid_.dy(), nu = props_.mu / props_.rho;
+  return 1.0 / (std::abs(U) / (half * dy) + 2.0 * nu * (1.0 / (dx * dx) + 1.0 / (dy * dy)));
 }
 
 FluidStepReport FluidSolver::step(const FluidStepInput& in) {

@@ -37,6 +37,11 @@ constexpr int max_auto_interval = 1000;
 /// (1.69 single) and runs at 2.2e-6 s (0.68 single), and a 60-layer column blew up at 5e-6 s
 /// (1.03 single). So the bed's limit lies near 1.9 / 1.8 of the single contact's.
 constexpr double multi_contact_factor = 1.8;
+/// A linear relaxation dv/dt = (u - v)/tau held explicit over dt has the amplification
+/// |1 - dt/tau|: it diverges beyond dt = 2 tau [-].
+constexpr double explicit_drag_limit = 2.0;
+/// The automatic coupling interval keeps dt_cfd at this fraction of the fluid's explicit limit.
+constexpr double fluid_stability_safety = 0.9;
 /// Rows with a solid fraction above this count as occupied (bed-height measure) [-].
 constexpr double occupied_phi = 1e-3;
 
@@ -166,6 +171,23 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
         cfd::FluidGrid{cells_.nx, cells_.ny, cells_.width, cells_.height, cells_.depth,
                        cells_.periodic_x},
         cfd::FluidProperties{material_.rho_f, material_.mu}, side);
+    // The fluid's explicit convection and diffusion bound dt_cfd too (clear fluid at the
+    // largest inlet velocity of the schedule).
+    const auto vel = scene_.numbers("inlet.velocities");
+    const double U_max = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
+    const double dt_fluid_max = fluid_->max_stable_dt(U_max);
+    if (requested == 0) {
+      interval_ = std::clamp(static_cast<int>(fluid_stability_safety * dt_fluid_max / cfg.dt), 1,
+                             interval_);
+    } else if (interval_ * cfg.dt > dt_fluid_max) {
+      throw std::invalid_argument(
+          "coupling.interval = " + std::to_string(interval_) + " gives dt_cfd = " +
+          num(interval_ * cfg.dt) + " s, beyond the fluid's explicit limit " + num(dt_fluid_max) +
+          " s (convection at the top inlet velocity " + num(U_max) +
+          " m/s and viscous diffusion on " + num(cells_.width / cells_.nx) + " x " +
+          num(cells_.height / cells_.ny) + " m cells); allowed range coupling.interval <= " +
+          std::to_string(static_cast<long>(dt_fluid_max / cfg.dt)));
+    }
     fluid_->initialise_hydrostatic(eps_, inlet_->at(0.0));
     refresh_cell_fields();
   } else {
@@ -231,11 +253,43 @@ void CoupledRun::interval_step() {
         scale > 0 ? (std::abs(ledger.drag_on_particles_x - loss_x) +
                      std::abs(ledger.drag_on_particles_y - loss_y)) / scale
                   : 0.0;
+    summary_.min_relaxation_time = std::min(summary_.min_relaxation_time, ledger.min_relaxation_time);
+    if (dt_cfd() > explicit_drag_limit * ledger.min_relaxation_time) {
+      // The drag is held over the N DEM steps of a fluid step: a particle whose relaxation
+      // time m/K is below dt_cfd/2 overshoots the fluid velocity and the pair diverges. The
+      // automatic interval is set from the packed bed's mean voidage; a denser cell (fine
+      // cells, a plug) can be far stiffer.
+      std::ostringstream os;
+      os << "coupling: unstable run at t = " << num(t_) << " s (fluid step "
+         << summary_.fluid_steps + 1 << "): dt_cfd = " << num(dt_cfd()) << " s (coupling.interval "
+         << interval_ << " x dem.dt) exceeds " << num(explicit_drag_limit)
+         << " x the smallest particle relaxation time m/K = " << num(ledger.min_relaxation_time)
+         << " s (drag held explicit over a fluid step diverges beyond it); allowed range "
+            "coupling.interval <= "
+         << static_cast<long>(explicit_drag_limit * ledger.min_relaxation_time /
+                              dem_->config().dt)
+         << ", e.g. a smaller coupling.relaxation_fraction or coarser fluid cells";
+      throw std::runtime_error(os.str());
+    }
     last_drag_y_ = ledger.drag_on_particles_y;
     last_max_Re_ = ledger.max_Re;
     summary_.max_momentum_balance = std::max(summary_.max_momentum_balance, last_momentum_balance_);
     summary_.max_mass_balance = std::max(summary_.max_mass_balance, last_fluid_.mass_balance_relative);
     summary_.max_cfl = std::max(summary_.max_cfl, last_fluid_.max_cfl);
+    summary_.max_explicit_stability =
+        std::max(summary_.max_explicit_stability, last_fluid_.explicit_stability);
+    if (last_fluid_.explicit_stability > 1.0) {
+      std::ostringstream os;
+      os << "fluid: unstable run at t = " << num(t_) << " s (fluid step " << last_fluid_.step
+         << "): the explicit convection and diffusion number at the "
+         << last_fluid_.explicit_stability_face << "-face (" << last_fluid_.explicit_stability_i
+         << ", " << last_fluid_.explicit_stability_j << ") is "
+         << num(last_fluid_.explicit_stability) << " > 1 at dt_cfd = " << num(dt_cfd())
+         << " s; allowed range coupling.interval <= "
+         << static_cast<long>(interval_ / last_fluid_.explicit_stability)
+         << " (or coarser fluid cells)";
+      throw std::runtime_error(os.str());
+    }
     eps_old_ = eps_;
     ++summary_.fluid_steps;
     summary_.fluid_seconds += seconds_since(t0);
@@ -463,7 +517,11 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
         {"coupling_interval", summary_.coupling_interval},
         {"dt_cfd", summary_.dt_cfd},
         {"relaxation_time", summary_.relaxation_time},
+        {"min_relaxation_time", std::isfinite(summary_.min_relaxation_time)
+                                    ? nlohmann::json(summary_.min_relaxation_time)
+                                    : nlohmann::json(nullptr)},
         {"max_cfl", summary_.max_cfl},
+        {"max_explicit_stability", summary_.max_explicit_stability},
         {"dem_steps", summary_.dem_steps},
         {"fluid_steps", summary_.fluid_steps},
         {"simulated_time", t_},

@@ -92,11 +92,15 @@ Variant grid_variant(int nx, int ny, bool finest = false) {
           {"fluid.nx=" + std::to_string(nx), "fluid.ny=" + std::to_string(ny)}, finest};
 }
 
-Variant width_variant(double W, int n, int nx, bool finest = false) {
-  return {"width", str(W * 1e3) + " mm (" + std::to_string(n) + " particles)", double(n),
-          {"dem.box_width=" + str(W), "particles.count=" + std::to_string(n),
-           "fluid.nx=" + std::to_string(nx)},
-          finest};
+/// The bed width at the same bed height (particle count in proportion). A narrower box needs a
+/// taller initial lattice (packing.lattice_fill) to hold its particles at 1.05 d spacing.
+Variant width_variant(double W, int n, int nx, bool finest = false, double lattice_fill = 0) {
+  Variant v{"width", str(W * 1e3) + " mm (" + std::to_string(n) + " particles)", double(n),
+            {"dem.box_width=" + str(W), "particles.count=" + std::to_string(n),
+             "fluid.nx=" + std::to_string(nx)},
+            finest};
+  if (lattice_fill > 0) v.sets.push_back("packing.lattice_fill=" + str(lattice_fill));
+  return v;
 }
 
 }  // namespace
@@ -118,12 +122,12 @@ std::vector<CaseSpec> trade_cases() {
               {"voidage_method"},
               {dt_variant(2.5e-6, true), dt_variant(8e-6), dt_variant(1.2e-5),
                E_variant(1e6, E0, dt0), E_variant(1e8, E0, dt0, true),
-               interval_variant(5, true), interval_variant(80),
+               interval_variant(5, true), interval_variant(50),
                grid_variant(1, 30), grid_variant(1, 120, true),
                {"voidage_method", "kernel", std::nullopt, {"fluid.voidage_method=kernel"}, false},
                {"mode", "full3d", std::nullopt, {"particles.mode=full3d"}, true},
                {"fluid_dim", "2D (5 x 60)", 5.0, {"fluid.nx=5"}, true},
-               width_variant(1e-3, 300, 1), width_variant(4e-3, 1200, 1, true)});
+               width_variant(1e-3, 300, 1, false, 0.9), width_variant(4e-3, 1200, 1, true)});
   }
   {
     // alumina-6: the quick suite's 2D alumina bed at 6 mm/s (below u_mb: homogeneous), 0.2 s,
@@ -137,7 +141,7 @@ std::vector<CaseSpec> trade_cases() {
               {"voidage_method", "fluid_dim"},
               {dt_variant(2.5e-7, true), dt_variant(1e-6), dt_variant(2e-6),
                E_variant(1e7, E0, dt0), E_variant(1e9, E0, dt0, true),
-               interval_variant(100, true), interval_variant(2000),
+               interval_variant(100, true), interval_variant(1000),
                grid_variant(5, 20), grid_variant(20, 80, true),
                {"voidage_method", "kernel", std::nullopt, {"fluid.voidage_method=kernel"}, false},
                {"mode", "full3d", std::nullopt, {"particles.mode=full3d"}, true},
@@ -155,7 +159,7 @@ std::vector<CaseSpec> trade_cases() {
               {"voidage_method"},
               {dt_variant(2.5e-7, true), dt_variant(1e-6),
                E_variant(1e7, E0, dt0), E_variant(1e9, E0, dt0, true),
-               interval_variant(100, true), interval_variant(2000),
+               interval_variant(100, true), interval_variant(300),
                grid_variant(1, 15), grid_variant(1, 60, true),
                {"voidage_method", "kernel", std::nullopt, {"fluid.voidage_method=kernel"}, false},
                {"mode", "full3d", std::nullopt, {"particles.mode=full3d"}, true},
@@ -278,6 +282,24 @@ std::vector<CaseSpec> extreme_cases() {
                               "cells smaller than a particle: 0.2 x 0.1 mm for d = 0.2 mm",
                               "stable-accurate", Check::packed_at_rest, 0.01, 0.3,
                               at_rest_reason), 0.8));
+  // --- coupling interval against the fluid's explicit limit and the particles' relaxation
+  {
+    // The rain-down packing flow (0.2 m/s) with 2000 DEM steps per fluid step: dt_cfd = 1 ms
+    // against the fluid's explicit limit of 0.36 ms on these cells (the trade study's
+    // rain-down run at this interval blew up to 1000 m/s before the limit was enforced).
+    auto c = extreme("coupling-beyond-fluid-limit", "alumina-air",
+                     cat({short_fall, small_air, {"coupling.interval=2000"}}),
+                     "a fixed coupling interval beyond the fluid's explicit (CFL, viscous) limit",
+                     "refused", Check::packs_at_grid, 0.05, 0.05,
+                     "the fluid's explicit convection and diffusion diverge beyond the limit");
+    c.U = 0.2;
+    v.push_back(c);
+  }
+  v.push_back(at_rest(extreme("coupling-beyond-relaxation", "water-glass",
+                              cat({water, {"coupling.interval=80"}}),
+                              "dt_cfd beyond twice the smallest particle relaxation time",
+                              "stopped", Check::packed_at_rest, 0.01, 0.3, at_rest_reason),
+                      0.8));
   // --- Reynolds number
   v.push_back(extreme("tiny-particles", "water-glass",
                       cat({spread,
@@ -581,8 +603,12 @@ json trade_table(const std::vector<CaseSpec>& specs, const std::map<std::string,
                  {"reference_case", ref ? json(ref->name) : json(nullptr)}};
           const json* rec = find_record(mbr->name, quantity);
           if (!rec) {
-            e["outcome"] = errors.count(mbr->name) ? "refused" : "missing";
             const std::string msg = errors.count(mbr->name) ? errors.at(mbr->name) : "no record";
+            // Refused before any step (an invalid_argument: a limit checked at set-up), or
+            // stopped by an instability the run detected ("unstable run", a fluid check).
+            const bool stopped = msg.find("unstable run") != std::string::npos ||
+                                 msg.find("fluid step") != std::string::npos;
+            e["outcome"] = !errors.count(mbr->name) ? "missing" : stopped ? "stopped" : "refused";
             // The refusal's own line (the log's last "error:" line), not the whole tail.
             const auto pos = msg.rfind("error:");
             e["message"] = pos == std::string::npos ? msg : msg.substr(pos);

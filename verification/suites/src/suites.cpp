@@ -503,6 +503,8 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"resumed_from", resume ? json(ck.at("t")) : json(nullptr)},
                     {"max_mass_balance", sum.max_mass_balance},
                     {"max_momentum_balance", sum.max_momentum_balance},
+                    {"min_relaxation_time", std::isfinite(sum.min_relaxation_time)
+                                                ? json(sum.min_relaxation_time) : json(nullptr)},
                     {"overrides", spec.sets}};
   if (resume) d.run_info["note"] = "resumed: particles from the DEM checkpoint, fluid re-initialised";
   return d;

@@ -27,6 +27,7 @@
 #include "fluidbed/theory/material.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,12 +61,15 @@ struct RunSummary {
   double dt_dem = 0, dt_cfd = 0;
   double relaxation_time = 0;     ///< particle relaxation time at the packed voidage [s]
   double max_cfl = 0;
+  double max_explicit_stability = 0;  ///< max FluidStepReport::explicit_stability (stops > 1)
   double max_mass_balance = 0;
   double max_momentum_balance = 0;
   double wall_seconds = 0;
   double fluid_seconds = 0;       ///< of which in the fluid solve and the exchange
   double ns_per_particle_step = 0;
   int limited_cells_max = 0;      ///< cells whose voidage hit the floor or ceiling
+  /// Smallest particle relaxation time m/K met in the run [s] (the run stops if dt_cfd > 2x it).
+  double min_relaxation_time = std::numeric_limits<double>::infinity();
 };
 
 class CoupledRun {

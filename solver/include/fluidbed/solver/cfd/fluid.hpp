@@ -37,9 +37,10 @@
 // C_f: explicit convection, first-order upwind of rho eps u u in conservative (flux) form; the
 //      mass fluxes through the momentum control volume's faces are the means of the adjacent
 //      cell-face fluxes rho eps_f u_f, so they inherit the discrete continuity of Eq. (4).
-// D_f: explicit viscous term div(eps mu grad u) (stable for dt < rho dx^2 dy^2 /
-//      (2 mu (dx^2 + dy^2)); reported, not enforced; the drag is implicit, so dense beds with
-//      rho eps / beta ~ 1e-4 s << dt stay stable).
+// D_f: explicit viscous term div(eps mu grad u). C_f and D_f bound dt: each step reports
+//      explicit_stability = max_f E_f / (rho eps_f/dt + B_f/2) (<= 1: the CFL and viscous
+//      limits in clear fluid, relaxed by the implicit drag inside a bed); CoupledRun sizes the
+//      automatic coupling interval by max_stable_dt() and stops a run where it exceeds 1.
 // Continuity per cell (Eq. 4 divided by rho):
 //   sum_faces (out - in) eps_f^{n+1} u_f^{n+1} area_f = -(eps_c^{n+1} - eps_c^n) Omega / dt.
 // Substituting u_f gives, per cell, the SPD variable-coefficient Poisson equation
@@ -141,6 +142,12 @@ struct FluidStepReport {
   double storage = 0;                ///< sum_c (eps_new - eps_old) Omega / dt [m^3/s]
   double gross_storage = 0;          ///< sum_c |eps_new - eps_old| Omega / dt [m^3/s]
   double max_cfl = 0;                ///< max |u| dt/dx, |v| dt/dy over faces [-]
+  /// Max over faces of E_f / (rho eps_f/dt + B_f/2), E_f the explicit convection and diffusion
+  /// weights: the explicit terms stay bounded while it is <= 1 (the CFL and viscous limits,
+  /// relaxed by the implicit drag inside a bed) [-]; where: face direction and indices.
+  double explicit_stability = 0;
+  char explicit_stability_face = 'y';
+  int explicit_stability_i = 0, explicit_stability_j = 0;
   double viscous_number = 0;         ///< mu dt (1/dx^2 + 1/dy^2) / (rho eps_min): stable < 1/2
   double exchange_force_x = 0;       ///< sum_f (S_f - B_f u_f) Omega, particles on fluid [N]
   double exchange_force_y = 0;       ///< same, y [N]
@@ -171,6 +178,9 @@ class FluidSolver {
   long steps_done() const { return step_count_; }
 
   /// Face velocities: u on x-faces (index j * x_faces_per_row + i), v on y-faces (j * nx + i).
+  /// The largest dt at which a particle-free face in a flow U along y keeps
+  /// explicit_stability <= 1 [s].
+  double max_stable_dt(double U) const;
   const std::vector<double>& u_faces() const { return u_; }
   const std::vector<double>& v_faces() const { return v_; }
   /// Pressure at cell centres [Pa] (full pressure, hydrostatic included; p = 0 at the top face).
@@ -194,6 +204,15 @@ class FluidSolver {
   double pressure_drop() const;
 
  private:
+  struct Stability {
+    double number = 0;
+    char dir = 'y';
+    int i = 0, j = 0;
+  };
+  Stability stability_;  ///< of the last momentum assembly
+  double explicit_weight(double m_e, double m_w, double m_n, double m_s, double hx, double hy,
+                         double eps_f) const;
+  void track_stability(double explicit_w, double inertia, double drag, char dir, int i, int j);
   int xface(int i, int j) const { return j * grid_.x_faces_per_row() + i; }
   int yface(int i, int j) const { return j * grid_.nx + i; }
   int cell(int i, int j) const { return j * grid_.nx + i; }
