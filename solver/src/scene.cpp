@@ -86,7 +86,8 @@ std::vector<Param> build_table() {
       number("fluid.eps_ceiling", "-", 1.0, 0, 1, "upper limit of the cell voidage", false, true),
       integer("coupling.interval", 0, 0, 1e6,
               "DEM steps per fluid step; 0: derived as coupling.relaxation_fraction times the "
-              "particle relaxation time at the packed voidage"),
+              "particle relaxation time at the packed voidage, at most 0.9 x the fluid's "
+              "explicit limit (convection at the top inlet velocity, viscous diffusion)"),
       number("coupling.relaxation_fraction", "-", 0.2, 0, 1,
              "dt_cfd as a fraction of the particle relaxation time (automatic interval)", false,
              true),

@@ -21,5 +21,6 @@ add_test(NAME "verify:extremes-reduced"
                  dt-near-limit dt-beyond-limit dt-beyond-limit-forced paper-water-dt
                  very-soft-contacts too-soft-contacts dilute-suspension voidage-ceiling-above-1
                  voidage-floor-zero tiny-particles high-inlet-velocity-soft near-neutral-buoyancy
-                 density-ratio-one negative-diameter unknown-key)
+                 density-ratio-one negative-diameter unknown-key coupling-beyond-fluid-limit
+                 coupling-beyond-relaxation)
 set_tests_properties("verify:extremes-reduced" PROPERTIES TIMEOUT 600)

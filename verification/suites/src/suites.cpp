@@ -160,12 +160,13 @@ using namespace detail;
 
 // ------------------------------------------------------------------------------ quick suite
 
-// Measured (commit 16bb7f1): the 1D plug erodes from below at 9.5, 6.6 and 3.1 mm/s at 4.2, 5
+// Measured (commit 1b8dd7b, coupling interval 641 from the fluid's explicit limit; 747 before:
+// 9.5, 6.6, 3.1 mm/s): the 1D plug erodes from below at 10.0, 6.7 and 1.7 mm/s at 4.2, 5
 // and 6 mm/s and stays held at 7 mm/s; Eq. (8) gives u_D = 34.7 mm/s at the plug's voidage.
 const char* rain_down_expected_fail =
     "physical: in the 1D DEM-CFD column every layer of a plug at eps_plug carries a drag above "
     "its weight once U > u_mf(eps_plug) = 3.5 mm/s, so nothing pulls the plug down; it only "
-    "erodes at its lower edge (3-10 mm/s, slower as U rises, not at all at 7 mm/s), far below "
+    "erodes at its lower edge (2-10 mm/s, slower as U rises, not at all at 7 mm/s), far below "
     "the dynamic wave speed u_D ~ 35 mm/s of Eq. (8) that the paper measured";
 
 std::vector<CaseSpec> quick_cases() {
@@ -802,6 +803,8 @@ std::vector<json> aggregate_records(const std::vector<json>& cases) {
   for (const auto& c : cases) {
     const auto& e = c.at("extra");
     if (!e.contains("speed_tracked")) continue;
+    // The trade study's rain-down runs are one velocity under different knobs, not a fit.
+    if (c.at("case").get<std::string>().rfind("trade-", 0) == 0) continue;
     if (first_run.is_null()) first_run = c.at("run");
     prefix = c.at("case").get<std::string>().rfind("paper", 0) == 0 ? "paper-" : "";
     wall += c.at("run").at("wall_s").get<double>();
