@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The main job: set-up (packages, configure, build), then the quick validation campaign and its
 # report, all in OUT (default out/main):
-#   OUT/results.json, OUT/cases/   the quick DEM-CFD suite scored against the PBM (~2-4 min)
+#   OUT/results.json, OUT/cases/   the quick DEM-CFD suite scored against the PBM (~2 min)
 #   OUT/theory/                    the PBM of each scene on its closure (written by verify)
 #   OUT/theory-<preset>-<closure>.json   the PBM for every registered closure
-#   OUT/extremes/                  the stability-at-the-extremes matrix (~1 min)
-#   OUT/trade/                     the speed-accuracy trade study, 44 runs (~15 min on 2 cores)
+#   OUT/extremes/                  the stability-at-the-extremes matrix (~0.5 min)
+#   OUT/trade/                     the speed-accuracy trade study, 44 runs (~12 min on 2 cores)
 #   OUT/bench/                     Google Benchmark JSON and the LAMMPS peer (ci/bench.sh --quick)
 #   OUT/report.html, OUT/report-figures/   the validation report (fluidbed report OUT)
 # FLUIDBED_MAIN_SKIP="trade bench" leaves those parts out (their report sections say so).
