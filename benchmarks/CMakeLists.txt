@@ -13,7 +13,8 @@ target_link_libraries(bm_coupled PRIVATE fluidbed_solver benchmark::benchmark)
 
 # compare_baseline.py (the regression check of ci/bench.sh runs) on hand-made fixture runs.
 set(FLUIDBED_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with the standard library, for script tests")
-foreach(case identical slower15 slower9 faster units_missing other_machine bad_input json_regressions)
+foreach(case identical slower15 slower9 faster units_missing other_machine bad_input json_regressions
+             scatter)
   add_test(NAME bench_compare_${case}
            COMMAND ${FLUIDBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_compare_baseline.py ${case})
 endforeach()

@@ -15,6 +15,7 @@ printed and recorded in the JSON ("machine": {"same": false, ...}); it does not 
 """
 import argparse
 import json
+import math
 import os
 import statistics
 import sys
@@ -22,6 +23,9 @@ import sys
 NON_BENCHMARK_FILES = {"machine.json", "peer.json", "compare.json"}
 TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 COUNTER = "ns_per_particle_step"
+# A change smaller than twice the combined relative scatter of the two runs' repetitions is
+# marked "within 2x scatter": still flagged above the threshold, but likely noise.
+NOISE_FACTOR = 2.0
 EPS = 1e-9  # "more than the threshold": a change equal to it, up to rounding, is not flagged
 
 
@@ -76,9 +80,14 @@ def load_run(folder):
             s["real_time_ns"].append(real)
             if counter is not None:
                 s["counter"].append(counter)
-    # repetitions: the median of each
+    # repetitions: the median of each, and the relative scatter (stdev / median) of each
+    def scatter(values):
+        return statistics.stdev(values) / statistics.median(values) if len(values) >= 2 else 0.0
+
     return {name: {"counter": statistics.median(s["counter"]) if s["counter"] else None,
-                   "real_time_ns": statistics.median(s["real_time_ns"]), "file": s["file"]}
+                   "real_time_ns": statistics.median(s["real_time_ns"]), "file": s["file"],
+                   "scatter_counter": scatter(s["counter"]) if s["counter"] else 0.0,
+                   "scatter_real_time_ns": scatter(s["real_time_ns"])}
             for name, s in samples.items()}
 
 
@@ -116,8 +125,12 @@ def compare(base, cur, threshold):
         b, c = base[name], cur[name]
         if b["counter"] is not None and c["counter"] is not None:
             metric, bv, cv = COUNTER, b["counter"], c["counter"]
+            sb, sc = b["scatter_counter"], c["scatter_counter"]
         else:
             metric, bv, cv = "real_time_ns", b["real_time_ns"], c["real_time_ns"]
+            sb, sc = b["scatter_real_time_ns"], c["scatter_real_time_ns"]
+        # Relative scatter of the ratio (first order), from the repetitions of both runs.
+        noise = math.sqrt(sb * sb + sc * sc)
         if bv > 0:
             change = cv / bv - 1.0
             status = ("REGRESSION" if change > threshold + EPS else
@@ -125,19 +138,24 @@ def compare(base, cur, threshold):
         else:
             change, status = None, "n/a"
         rows.append({"name": name, "metric": metric, "baseline": bv, "current": cv,
-                     "change": change, "status": status})
+                     "change": change, "status": status, "noise": noise,
+                     "beyond_noise": change is not None and abs(change) > NOISE_FACTOR * noise})
     return rows
 
 
 def print_table(rows, threshold):
     w = max([len("benchmark")] + [len(r["name"]) for r in rows])
-    print(f"{'benchmark':<{w}}  {'metric':<20}  {'baseline':>12}  {'current':>12}  {'change':>8}  status")
+    print(f"{'benchmark':<{w}}  {'metric':<20}  {'baseline':>12}  {'current':>12}  {'change':>8}"
+          f"  {'scatter':>8}  status")
     for r in rows:
         ch = "n/a" if r["change"] is None else f"{100 * r['change']:+.1f}%"
+        note = "" if r["beyond_noise"] or r["status"] == "ok" else " (within 2x scatter)"
         print(f"{r['name']:<{w}}  {r['metric']:<20}  {r['baseline']:>12.4g}  {r['current']:>12.4g}"
-              f"  {ch:>8}  {r['status']}")
+              f"  {ch:>8}  {100 * r['noise']:>7.1f}%  {r['status']}{note}")
     n = sum(r["status"] == "REGRESSION" for r in rows)
-    print(f"{n} regression(s) of {len(rows)} benchmark(s) above +{100 * threshold:g} %")
+    k = sum(r["status"] == "REGRESSION" and r["beyond_noise"] for r in rows)
+    print(f"{n} regression(s) of {len(rows)} benchmark(s) above +{100 * threshold:g} %, {k} of "
+          f"them beyond {NOISE_FACTOR:g}x the repetitions' scatter")
 
 
 def main(argv=None):

@@ -133,10 +133,41 @@ def case_json_regressions():
           "--json: folders", doc)
     check(len(doc["regressions"]) == 1, "--json: one regression", doc)
     reg = doc["regressions"][0]
-    check(set(reg) == {"name", "metric", "baseline", "current", "change", "status"},
+    check(set(reg) == {"name", "metric", "baseline", "current", "change", "status", "noise",
+                       "beyond_noise"},
           "--json: row keys", reg)
     check(reg["name"] == SLOWED and reg["status"] == "REGRESSION" and reg == rows_by_name(doc)[SLOWED],
           "--json: the regression is the row of the slowed benchmark", reg)
+
+
+
+def case_scatter():
+    """The scatter column: the relative stdev of each benchmark's repetitions, combined in
+    quadrature for the two runs, computed here independently from the stored baseline (5
+    repetitions per benchmark) compared with itself (reference: the definition in
+    compare_baseline.py, NOISE_FACTOR 2)."""
+    import math
+    import statistics
+    base = os.path.join(os.path.dirname(HERE), "baseline")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "compare.json")
+        p = subprocess.run([sys.executable, SCRIPT, base, base, "--json", out],
+                           capture_output=True, text=True)
+        check(p.returncode == 0, f"baseline vs itself: exit {p.returncode}", p.stdout, p.stderr)
+        doc = json.load(open(out))
+    samples = {}
+    for f in ("bm_dem_step.json", "bm_coupled.json"):
+        for b in json.load(open(os.path.join(base, f)))["benchmarks"]:
+            if b.get("run_type", "iteration") == "iteration" and "ns_per_particle_step" in b:
+                samples.setdefault(b["name"], []).append(float(b["ns_per_particle_step"]))
+    rows = rows_by_name(doc)
+    check(set(rows) == set(samples), "scatter: every benchmark compared", sorted(rows))
+    for name, v in samples.items():
+        rel = statistics.stdev(v) / statistics.median(v) if len(v) >= 2 else 0.0
+        expect = math.sqrt(2) * rel
+        check(abs(rows[name]["noise"] - expect) <= 1e-12 * max(1.0, expect),
+              f"scatter of {name}: {rows[name]['noise']} vs {expect}")
+        check(rows[name]["beyond_noise"] is False, f"{name}: a run is not beyond its own scatter")
 
 
 if __name__ == "__main__":
