@@ -82,7 +82,15 @@ int run_one(const VerifyOptions& o) {
       co.verbose = true;
       co.checkpoint_every_s = o.checkpoint_every;
       co.rescore = o.rescore;
-      const auto r = v::run_case(c, o.out, co);
+      json r;
+      try {
+        r = v::run_case(c, o.out, co);
+      } catch (const std::exception& e) {
+        // How the case ended, for the parent (the trade table): refused or stopped.
+        std::ofstream(fs::path(o.out) / "failure.json")
+            << json{{"outcome", v::failure_outcome(e)}, {"message", e.what()}}.dump(2) << '\n';
+        throw;
+      }
       auto num = [](const json& j) { return j.is_number() ? j.get<double>() : NAN; };
       for (const auto& rec : r.at("records"))
         std::printf("[record] %s: measured %.6g, theory %.6g, error %.3g (tol %.3g) %s\n",
@@ -178,7 +186,10 @@ int run_suite(const VerifyOptions& o) {
       std::printf("[verify] %s: done earlier (resume), kept\n", c.name.c_str());
       continue;
     }
-    if (!o.rescore) fs::remove(cj);
+    if (!o.rescore) {
+      fs::remove(cj);
+      fs::remove(out / "cases" / c.name / "failure.json");
+    }
     if (!o.resume && !o.rescore) {
       fs::remove(out / "cases" / c.name / "checkpoint.json");
       fs::remove(out / "cases" / c.name / "checkpoint.bin");
@@ -191,7 +202,8 @@ int run_suite(const VerifyOptions& o) {
   std::map<pid_t, std::pair<std::string, std::chrono::steady_clock::time_point>> running;
   std::size_t next = 0;
   int failures_to_run = 0;
-  std::map<std::string, std::string> errors;
+  std::map<std::string, std::string> errors;  // log tails of the cases that failed to run
+  std::map<std::string, json> failures;       // their failure.json: outcome and message
   auto last_report = std::chrono::steady_clock::now();
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
@@ -211,6 +223,8 @@ int run_suite(const VerifyOptions& o) {
       if (!ok) {
         ++failures_to_run;
         errors[name] = tail_of(out / "cases" / name / "log.txt");
+        const fs::path fj = out / "cases" / name / "failure.json";
+        if (fs::exists(fj)) std::ifstream(fj) >> failures[name];
       }
       std::printf("[verify] finished %s in %.0f s: %s\n", name.c_str(), wall,
                   ok ? "ok" : "FAILED TO RUN (see its log.txt)");
@@ -281,7 +295,7 @@ int run_suite(const VerifyOptions& o) {
            {"improvements", improvements},
            {"cases", records},
            {"runs", runs}};
-  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, errors);
+  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, failures);
   if (o.suite == "extremes") res["extremes"] = extremes;
   std::ofstream(out / "results.json") << res.dump(2) << '\n';
   std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");

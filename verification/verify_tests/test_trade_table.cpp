@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <stdexcept>
+#include <string>
+
 namespace v = fluidbed::verification;
 using json = nlohmann::json;
 
@@ -34,6 +37,11 @@ const json* find(const json& table, const std::string& c, const std::string& kno
 
 }  // namespace
 
+TEST_CASE("failure outcome: invalid_argument is a refusal, any other error a stop", "[trade]") {
+  CHECK(std::string(v::failure_outcome(std::invalid_argument("dem.dt = 1 s"))) == "refused");
+  CHECK(std::string(v::failure_outcome(std::runtime_error("dem: unstable run"))) == "stopped");
+}
+
 TEST_CASE("trade table: errors against the finest run of each knob and against the PBM",
           "[trade]") {
   // base 0.50; dt: fine 0.40 (finest), coarse refused; voidage_method: kernel 0.55, the base
@@ -45,9 +53,10 @@ TEST_CASE("trade table: errors against the finest run of each knob and against t
   const std::map<std::string, json> cases{{"base", case_json(0.50, 0.40, 10)},
                                           {"dt-fine", case_json(0.40, 0.40, 40)},
                                           {"kernel", case_json(0.55, 0.40, 9)}};
-  const std::map<std::string, std::string> errors{
-      {"dt-coarse", "packing...\nfluidbed: error: dem.dt = 1e-05 s is beyond the limit"}};
-  const json t = v::trade_table(specs, cases, errors);
+  const std::map<std::string, json> failures{
+      {"dt-coarse", json{{"outcome", "refused"},
+                         {"message", "dem.dt = 1e-05 s is beyond the limit"}}}};
+  const json t = v::trade_table(specs, cases, failures);
   // base once per knob, each variant once: 2 (dt sweep) + 1 (refused) + 2 (voidage sweep)
   REQUIRE(t.size() == 5);
 
@@ -68,7 +77,7 @@ TEST_CASE("trade table: errors against the finest run of each knob and against t
   REQUIRE(coarse);
   CHECK(coarse->at("outcome") == "refused");
   CHECK(coarse->at("measured").is_null());
-  CHECK(coarse->at("message").get<std::string>().rfind("error: dem.dt = 1e-05 s", 0) == 0);
+  CHECK(coarse->at("message") == "dem.dt = 1e-05 s is beyond the limit");
 
   const json* base_vm = find(t, "base", "voidage_method");
   REQUIRE(base_vm);

@@ -506,11 +506,8 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
       outcome = "stable-accurate";
       message = cr.quantity + ": " + str(cr.measured) + " vs " + str(cr.reference);
     }
-  } catch (const std::invalid_argument& e) {
-    outcome = "refused";
-    message = e.what();
   } catch (const std::exception& e) {
-    outcome = "stopped";
+    outcome = failure_outcome(e);
     message = e.what();
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -564,8 +561,12 @@ namespace fluidbed::verification {
 
 using json = nlohmann::json;
 
+const char* failure_outcome(const std::exception& e) {
+  return dynamic_cast<const std::invalid_argument*>(&e) ? "refused" : "stopped";
+}
+
 json trade_table(const std::vector<CaseSpec>& specs, const std::map<std::string, json>& cases,
-                 const std::map<std::string, std::string>& errors) {
+                 const std::map<std::string, json>& failures) {
   json table = json::array();
   auto find_record = [&](const std::string& name, const std::string& quantity) -> const json* {
     const auto it = cases.find(name);
@@ -603,15 +604,9 @@ json trade_table(const std::vector<CaseSpec>& specs, const std::map<std::string,
                  {"reference_case", ref ? json(ref->name) : json(nullptr)}};
           const json* rec = find_record(mbr->name, quantity);
           if (!rec) {
-            const std::string msg = errors.count(mbr->name) ? errors.at(mbr->name) : "no record";
-            // Refused before any step (an invalid_argument: a limit checked at set-up), or
-            // stopped by an instability the run detected ("unstable run", a fluid check).
-            const bool stopped = msg.find("unstable run") != std::string::npos ||
-                                 msg.find("fluid step") != std::string::npos;
-            e["outcome"] = !errors.count(mbr->name) ? "missing" : stopped ? "stopped" : "refused";
-            // The refusal's own line (the log's last "error:" line), not the whole tail.
-            const auto pos = msg.rfind("error:");
-            e["message"] = pos == std::string::npos ? msg : msg.substr(pos);
+            const auto f = failures.find(mbr->name);
+            e["outcome"] = f != failures.end() ? f->second.at("outcome") : json("missing");
+            e["message"] = f != failures.end() ? f->second.at("message") : json("no record");
             e["measured"] = nullptr;
             table.push_back(e);
             continue;

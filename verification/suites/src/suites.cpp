@@ -504,6 +504,8 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"resumed_from", resume ? json(ck.at("t")) : json(nullptr)},
                     {"max_mass_balance", sum.max_mass_balance},
                     {"max_momentum_balance", sum.max_momentum_balance},
+                    // DEM steps taken after packing (since the resume, if resumed) x particles
+                    {"particle_steps", double(sum.dem_steps) * d.n_particles},
                     {"min_relaxation_time", std::isfinite(sum.min_relaxation_time)
                                                 ? json(sum.min_relaxation_time) : json(nullptr)},
                     {"overrides", spec.sets}};
@@ -766,7 +768,6 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
   }
   for (auto& r : recs) r["run"] = d.run_info;
   apply_expectations(spec, recs);
-  if (spec.trade) out["run"]["particle_steps"] = double(d.n_particles) * spec.duration / s.number("dem.dt");
   out["records"] = recs;
   std::ofstream(fs::path(dir) / "case.json") << out.dump(2) << '\n';
   return out;

@@ -4,6 +4,7 @@
 // the run uses (scoring.hpp). Case definitions and what each checks: suites.cpp and README.md.
 #include <nlohmann/json.hpp>
 
+#include <exception>
 #include <map>
 #include <optional>
 #include <string>
@@ -104,12 +105,16 @@ nlohmann::json run_case(const CaseSpec& spec, const std::string& dir, const Case
 /// Records computed across cases (the rain-down fit of speed vs excess velocity).
 std::vector<nlohmann::json> aggregate_records(const std::vector<nlohmann::json>& cases);
 
+/// How a run that threw ended: "refused" (std::invalid_argument: a limit or a value checked
+/// before any step) or "stopped" (an instability detected during the run).
+const char* failure_outcome(const std::exception& e);
+
 /// The trade study's table (results.json "trade"): one entry per run and trade id, with the
-/// error against the PBM and against the finest run of the knob's sweep. `errors`: cases that
-/// did not run (refused), by name, with their message.
+/// error against the PBM and against the finest run of the knob's sweep. `failures`: cases that
+/// did not run to the end, by name: {"outcome": failure_outcome(), "message": what()}.
 nlohmann::json trade_table(const std::vector<CaseSpec>& specs,
                            const std::map<std::string, nlohmann::json>& case_jsons,
-                           const std::map<std::string, std::string>& errors);
+                           const std::map<std::string, nlohmann::json>& failures);
 
 /// Applies the suite's expectations to a record list: sets "expected" and "expected_reason".
 void apply_expectations(const CaseSpec& spec, nlohmann::json& records);
