@@ -239,11 +239,15 @@ void FluidSolver::track_stability(double explicit_w, double inertia, double drag
   // E_f <= rho eps_f/dt + B_f/2 (E_f: the explicit convection and diffusion weights of the
   // face): the implicit drag B_f relaxes the classic CFL and viscous limits inside a bed.
   const double sigma = explicit_w / (inertia + half * drag);
-  if (sigma > stability_.number) stability_ = {sigma, dir, i, j};
+  const double dt_ratio = stability_.dt_ratio;
+  if (sigma > stability_.number) stability_ = {sigma, dir, i, j, dt_ratio};
+  const double net = explicit_w - half * drag;  // sigma = 1 where inertia = net
+  if (net > 0) stability_.dt_ratio = std::min(stability_.dt_ratio, inertia / net);
 }
 
 void FluidSolver::assemble_momentum(const FluidStepInput& in) {
   stability_ = {};
+  stability_.dt_ratio = std::numeric_limits<double>::infinity();
   const int nx = grid_.nx, ny = grid_.ny, nxf = grid_.x_faces_per_row();
   const double dx = grid_.dx(), dy = grid_.dy(), dt = in.dt;
   const double rho = props_.rho, mu = props_.mu;
@@ -515,6 +519,7 @@ void FluidSolver::diagnose(const FluidStepInput& in, FluidStepReport& rep) const
   rep.explicit_stability_face = stability_.dir;
   rep.explicit_stability_i = stability_.i;
   rep.explicit_stability_j = stability_.j;
+  rep.explicit_stable_dt = stability_.dt_ratio * in.dt;
   const double eps_min = *std::min_element(in.eps_old.begin(), in.eps_old.end());
   rep.viscous_number =
       props_.mu * dt * (1.0 / (dx * dx) + 1.0 / (dy * dy)) / (props_.rho * eps_min);

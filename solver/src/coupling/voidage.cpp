@@ -60,6 +60,10 @@ double disc_area_above(double rho, double b) {
 
 }  // namespace
 
+double sphere_slab_volume(double y_c, double R, double a, double b) {
+  return full_disc_integral(R, std::max(a - y_c, -R), std::min(b - y_c, R));
+}
+
 double sphere_quadrant_volume(double R, double a, double b) {
   if (a >= R || b >= R) return 0.0;
   if (a <= -R) return segment_above(R, b);

@@ -42,6 +42,20 @@ constexpr double multi_contact_factor = 1.8;
 constexpr double explicit_drag_limit = 2.0;
 /// The automatic coupling interval keeps dt_cfd at this fraction of the fluid's explicit limit.
 constexpr double fluid_stability_safety = 0.9;
+/// During a run, the automatic interval keeps the next dt_cfd at this fraction of the dt at
+/// which the last fluid step's explicit number would have reached 1. The margin covers the
+/// change of the state over one fluid step (the bound is measured one step behind) [-].
+constexpr double adaptive_fluid_safety = 0.8;
+/// ... and at most this fraction of the smallest particle relaxation time of the last step
+/// (half the divergence limit explicit_drag_limit) [-].
+constexpr double adaptive_relaxation_fraction = 1.0;
+/// The automatic interval grows back towards its nominal value by at most this factor per
+/// fluid step (it drops at once where the bounds require) [-].
+constexpr double adaptive_growth = 1.25;
+/// Rows of the bed-height measure are this fraction of a particle diameter high [-]: fine
+/// enough that the measure does not lock to rows (0.25 d and 0.5 d rows gave the same rise
+/// rates, 2.5 d fluid cells 30 % less), coarse enough that a row holds several particles.
+constexpr double surface_row_fraction = 0.25;
 /// Rows with a solid fraction above this count as occupied (bed-height measure) [-].
 constexpr double occupied_phi = 1e-3;
 
@@ -179,6 +193,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
     if (requested == 0) {
       interval_ = std::clamp(static_cast<int>(fluid_stability_safety * dt_fluid_max / cfg.dt), 1,
                              interval_);
+      adaptive_interval_ = true;
+      nominal_interval_ = interval_;
     } else if (interval_ * cfg.dt > dt_fluid_max) {
       throw std::invalid_argument(
           "coupling.interval = " + std::to_string(interval_) + " gives dt_cfd = " +
@@ -195,6 +211,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
                                              scene_.number("run.output_interval") / cfg.dt));
   }
   summary_.coupling_interval = interval_;
+  summary_.coupling_interval_min = interval_;
   summary_.dt_cfd = interval_ * cfg.dt;
   bed_height();  // no reference held yet: measures the packed bed's own phi_ref
   surface_phi_ref_ = last_phi_ref_;
@@ -210,7 +227,10 @@ std::string CoupledRun::description() const {
       << scene_.text("fluid.closure") << ", voidage " << scene_.text("fluid.voidage_method")
       << "; coupling every N = " << interval_ << " DEM steps, dt_cfd = " << dt_cfd()
       << " s = " << dt_cfd() / summary_.relaxation_time << " x tau_p (tau_p = "
-      << summary_.relaxation_time << " s)";
+      << summary_.relaxation_time << " s)"
+      << (adaptive_interval_ ? "; automatic: adapts to the fluid's explicit limit and the "
+                               "particle relaxation time during the run"
+                             : "");
   } else {
     s << "; no fluid (DEM only)";
   }
@@ -236,7 +256,9 @@ void CoupledRun::interval_step() {
         summary_.limited_cells_max, weights_->voidage(p.radius, eps_floor_, eps_ceiling_, eps_));
     exchange_->coefficients(p, *weights_, {eps_, ux_, uy_, dpdx_, dpdy_}, sources_);
     cfd::FluidStepInput in;
-    in.dt = dt_cfd();
+    // The fluid step spans the time over which the voidage went from eps_old_ to eps_: the
+    // last DEM interval (its length changes where the automatic interval adapts).
+    in.dt = fluid_steps_dt_ > 0 ? fluid_steps_dt_ : dt_cfd();
     in.U_inlet = inlet_->at(t_ + dt_cfd());
     in.eps_old = eps_old_;
     in.eps_new = eps_;
@@ -254,6 +276,7 @@ void CoupledRun::interval_step() {
                      std::abs(ledger.drag_on_particles_y - loss_y)) / scale
                   : 0.0;
     summary_.min_relaxation_time = std::min(summary_.min_relaxation_time, ledger.min_relaxation_time);
+    if (adaptive_interval_) adapt_interval(last_fluid_.explicit_stable_dt, ledger.min_relaxation_time);
     if (dt_cfd() > explicit_drag_limit * ledger.min_relaxation_time) {
       // The drag is held over the N DEM steps of a fluid step: a particle whose relaxation
       // time m/K is below dt_cfd/2 overshoots the fluid velocity and the pair diverges. The
@@ -291,6 +314,7 @@ void CoupledRun::interval_step() {
       throw std::runtime_error(os.str());
     }
     eps_old_ = eps_;
+    fluid_steps_dt_ = dt_cfd();  // the next fluid step spans the DEM interval run below
     ++summary_.fluid_steps;
     summary_.fluid_seconds += seconds_since(t0);
   }
@@ -300,6 +324,25 @@ void CoupledRun::interval_step() {
     summary_.dem_steps += interval_;
   }
   t_ += dt_cfd();
+}
+
+void CoupledRun::adapt_interval(double explicit_stable_dt, double min_relaxation_time) {
+  // The automatic interval follows the state of the run: never beyond the nominal value set
+  // at the start, and below the two bounds measured on the last fluid step, so that neither
+  // stop below (explicit number > 1, dt_cfd > 2 tau) is reached by an interval it chose.
+  const double dt = dem_->config().dt;
+  double bound = nominal_interval_;
+  if (std::isfinite(explicit_stable_dt)) bound = std::min(bound, adaptive_fluid_safety * explicit_stable_dt / dt);
+  if (std::isfinite(min_relaxation_time))
+    bound = std::min(bound, adaptive_relaxation_fraction * min_relaxation_time / dt);
+  const int target = std::max(1, static_cast<int>(bound));
+  const int next = target < interval_
+                       ? target
+                       : std::min(target, std::max(interval_ + 1,
+                                                   static_cast<int>(adaptive_growth * interval_)));
+  if (next != interval_) ++summary_.coupling_interval_changes;
+  interval_ = next;
+  summary_.coupling_interval_min = std::min(summary_.coupling_interval_min, interval_);
 }
 
 void CoupledRun::check_contacts_in_run() const {
@@ -332,21 +375,44 @@ void CoupledRun::reset_inlet(const coupling::InletSchedule& inlet) {
   refresh_cell_fields();
 }
 
-double CoupledRun::bed_height() const {
-  const auto& p = dem_->particles();
-  std::vector<double> eps_now;
-  // The weights follow the particles at every coupling step; recompute for the DEM-only case.
-  coupling::CellWeights w(cells_, weights_->method(), 0.5 * material_.d);
-  w.update(p.x, p.y, p.radius);
-  w.voidage(p.radius, 0.0, 1.0, eps_now);
-  const int nx = cells_.nx, ny = cells_.ny;
-  std::vector<double> phi(static_cast<std::size_t>(ny), 0.0);
-  int top = -1;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) phi[static_cast<std::size_t>(j)] += 1.0 - eps_now[static_cast<std::size_t>(j * nx + i)];
-    phi[static_cast<std::size_t>(j)] /= nx;
-    if (phi[static_cast<std::size_t>(j)] > occupied_phi) top = j;
+void CoupledRun::set_inlet(const coupling::InletSchedule& inlet) {
+  if (!fluid_) throw std::invalid_argument("set_inlet: fluid.enabled = false, there is no inlet");
+  const double dt_fluid_max = fluid_->max_stable_dt(inlet.max_velocity());
+  if (!adaptive_interval_ && dt_cfd() > dt_fluid_max)
+    throw std::invalid_argument(
+        "inlet: top velocity " + num(inlet.max_velocity()) + " m/s with coupling.interval = " +
+        std::to_string(interval_) + " gives dt_cfd = " + num(dt_cfd()) +
+        " s, beyond the fluid's explicit limit " + num(dt_fluid_max) + " s");
+  if (adaptive_interval_) {
+    nominal_interval_ = std::clamp(
+        static_cast<int>(fluid_stability_safety * dt_fluid_max / dem_->config().dt), 1,
+        nominal_interval_);
+    interval_ = std::min(interval_, nominal_interval_);
   }
+  inlet_.emplace(inlet);
+}
+
+double CoupledRun::bed_height() const {
+  // Row solid fractions on rows a quarter diameter high, from the particles themselves (exact
+  // sphere-slab volumes): independent of the fluid grid. On the fluid's cells the measure locks
+  // to the cell faces (a rise inside a cell 2.5 d tall was read 20-40 % off).
+  const auto& p = dem_->particles();
+  const double h_target = surface_row_fraction * material_.d;
+  const int ny = std::max(1, static_cast<int>(std::ceil(cells_.height / h_target)));
+  const double dy = cells_.height / ny;
+  const double row_volume = cells_.width * cells_.depth * dy;
+  std::vector<double> phi(static_cast<std::size_t>(ny), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double y = p.y[i], R = p.radius[i];
+    const int j0 = std::clamp(static_cast<int>(std::floor((y - R) / dy)), 0, ny - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((y + R) / dy)), 0, ny - 1);
+    for (int j = j0; j <= j1; ++j)
+      phi[static_cast<std::size_t>(j)] +=
+          coupling::sphere_slab_volume(y, R, j * dy, (j + 1) * dy) / row_volume;
+  }
+  int top = -1;
+  for (int j = 0; j < ny; ++j)
+    if (phi[static_cast<std::size_t>(j)] > occupied_phi) top = j;
   if (top < 0) return 0.0;
   double phi_ref = surface_phi_ref_;
   if (!(phi_ref > 0)) {  // at construction: the packed bed's own reference, then kept
@@ -356,7 +422,7 @@ double CoupledRun::bed_height() const {
     phi_ref /= n_ref;
   }
   last_phi_ref_ = phi_ref;
-  const double half = 0.5 * phi_ref, dy = cells_.dy();
+  const double half = 0.5 * phi_ref;
   // Highest row j at or above half; H interpolates between the centres of rows j and j + 1.
   for (int j = top; j >= 0; --j) {
     const double here = phi[static_cast<std::size_t>(j)];
@@ -515,6 +581,9 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
         {"grid", {cells_.nx, cells_.ny}},
         {"dt_dem", summary_.dt_dem},
         {"coupling_interval", summary_.coupling_interval},
+        {"coupling_interval_adaptive", adaptive_interval_},
+        {"coupling_interval_min", summary_.coupling_interval_min},
+        {"coupling_interval_changes", summary_.coupling_interval_changes},
         {"dt_cfd", summary_.dt_cfd},
         {"relaxation_time", summary_.relaxation_time},
         {"min_relaxation_time", std::isfinite(summary_.min_relaxation_time)

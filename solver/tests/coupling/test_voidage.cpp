@@ -143,3 +143,19 @@ TEST_CASE("kernel weights in a 1D column: no write past a particle's slots", "[v
   for (double e : eps) solid += (1 - e) * grid.cell_volume();
   CHECK(solid == Approx(50 * 4.0 / 3.0 * pi * R * R * R).epsilon(1e-12));
 }
+
+TEST_CASE("sphere slab volume: the sphere, its half and a partition", "[voidage]") {
+  // Reference: 4/3 pi R^3 for the whole sphere, half of it above the centre plane, and slabs
+  // that partition the sphere summing to it (closed form, round-off tolerance).
+  const double R = 35e-6, y = 1e-3, V = 4.0 / 3.0 * pi * R * R * R;
+  CHECK(sphere_slab_volume(y, R, 0.0, 1.0) == Approx(V).epsilon(1e-12));
+  CHECK(sphere_slab_volume(y, R, y, 1.0) == Approx(0.5 * V).epsilon(1e-12));
+  CHECK(sphere_slab_volume(y, R, y + R, 1.0) == 0.0);
+  double sum = 0;
+  for (int k = 0; k < 7; ++k)
+    sum += sphere_slab_volume(y, R, y - 1.3 * R + k * 0.4 * R, y - 1.3 * R + (k + 1) * 0.4 * R);
+  CHECK(sum == Approx(V).epsilon(1e-12));
+  // A slab through the sphere agrees with the brute-force box integral (x over the whole sphere).
+  CHECK(sphere_slab_volume(0.0, R, -0.3 * R, 0.5 * R) ==
+        Approx(brute_force(R, -R, R, -0.3 * R, 0.5 * R)).epsilon(1e-4));
+}

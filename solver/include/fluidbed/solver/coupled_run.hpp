@@ -57,7 +57,9 @@ struct RunSummary {
   std::string scene;
   std::int64_t dem_steps = 0;
   std::int64_t fluid_steps = 0;
-  int coupling_interval = 0;
+  int coupling_interval = 0;        ///< at the start (automatic: the nominal value)
+  int coupling_interval_min = 0;    ///< smallest interval used (automatic intervals adapt)
+  std::int64_t coupling_interval_changes = 0;  ///< how often the automatic interval changed
   double dt_dem = 0, dt_cfd = 0;
   double relaxation_time = 0;     ///< particle relaxation time at the packed voidage [s]
   double max_cfl = 0;
@@ -86,6 +88,10 @@ class CoupledRun {
   /// Replaces the inlet schedule (times relative to now) and resets the fluid to the uniform
   /// flow of the new inlet velocity with hydrostatic pressure; the particles stay as they are.
   void reset_inlet(const coupling::InletSchedule& inlet);
+  /// Replaces the inlet schedule from now on, its times in run time (as time()); the fluid and
+  /// the clock carry on (a rain-down drops the velocity chosen from the packed plug). A fixed
+  /// coupling.interval beyond the fluid's explicit limit at the new top velocity is refused.
+  void set_inlet(const coupling::InletSchedule& inlet);
 
   const scene::Scene& scene() const { return scene_; }
   const theory::Material& material() const { return material_; }
@@ -102,18 +108,22 @@ class CoupledRun {
   double dt_cfd() const { return interval_ * dem_->config().dt; }
   std::string description() const;
 
-  /// Surface height [m] from the row-averaged solid fraction phi_j: H is where phi first
-  /// reaches phi_ref / 2, scanning down from the top (linear between row centres). phi_ref is
-  /// the packed bed's solid fraction, the mean over the lower half of its occupied rows,
-  /// measured once after packing and then held. A reference that follows the expanding bed
-  /// would move the threshold inside the diffuse surface layer and bias the rise rate. Without
-  /// a fluid grid, the grid of the scene is still used for this measure.
+  /// Surface height [m] from the row solid fraction phi_j on rows d/4 high, computed from the
+  /// particles (exact sphere-slab volumes; not the fluid grid, to which a surface measure locks):
+  /// H is where phi first reaches phi_ref / 2, scanning down from the top (linear between row
+  /// centres). phi_ref is the packed bed's solid fraction, the mean over the lower half of its
+  /// occupied rows, measured once after packing and then held. A reference that follows the
+  /// expanding bed would move the threshold inside the diffuse surface layer and bias the rise
+  /// rate.
   double bed_height() const;
   Sample sample() const;
 
  private:
   void interval_step();
-  void check_contacts_in_run() const;  ///< dem.allow_unstable_dt: stop where contacts exceed the limit
+  void check_contacts_in_run() const;
+  /// Automatic interval: the next interval from the last fluid step's explicit-stable dt and
+  /// smallest particle relaxation time, at most nominal_interval_.
+  void adapt_interval(double explicit_stable_dt, double min_relaxation_time);  ///< dem.allow_unstable_dt: stop where contacts exceed the limit
   void refresh_cell_fields();
   void write_vtk(const std::string& dir, int index) const;
 
@@ -134,6 +144,9 @@ class CoupledRun {
   bool frozen_ = false;                     ///< particles.frozen, read once
   bool monitor_contacts_ = false;           ///< dem.allow_unstable_dt: check_contacts_in_run()
   int interval_ = 1;
+  bool adaptive_interval_ = false;  ///< coupling.interval = 0: the interval follows the run
+  int nominal_interval_ = 1;        ///< the automatic interval at the start, its upper bound
+  double fluid_steps_dt_ = 0;       ///< length of the last DEM interval (0: none yet) [s]
   double t_ = 0;
   cfd::FluidStepReport last_fluid_{};
   double last_momentum_balance_ = 0;

@@ -148,6 +148,10 @@ struct FluidStepReport {
   double explicit_stability = 0;
   char explicit_stability_face = 'y';
   int explicit_stability_i = 0, explicit_stability_j = 0;
+  /// The dt at which this step's explicit number would have reached 1: min over faces of
+  /// rho eps_f / (E_f - B_f/2) (infinite where the drag alone bounds the face) [s]. The
+  /// automatic coupling interval follows it from step to step.
+  double explicit_stable_dt = 0;
   double viscous_number = 0;         ///< mu dt (1/dx^2 + 1/dy^2) / (rho eps_min): stable < 1/2
   double exchange_force_x = 0;       ///< sum_f (S_f - B_f u_f) Omega, particles on fluid [N]
   double exchange_force_y = 0;       ///< same, y [N]
@@ -208,6 +212,7 @@ class FluidSolver {
     double number = 0;
     char dir = 'y';
     int i = 0, j = 0;
+    double dt_ratio = 0;  ///< min over faces of (rho eps_f/dt) / (E_f - B_f/2): stable dt / dt
   };
   Stability stability_;  ///< of the last momentum assembly
   double explicit_weight(double m_e, double m_w, double m_n, double m_s, double hx, double hy,

@@ -87,6 +87,11 @@ class CellWeights {
   std::vector<double> weight_;
 };
 
+/// Volume of the part of a sphere (centre height y_c, radius R) between the planes y = a and
+/// y = b, a <= b: the integral of pi (R^2 - (y - y_c)^2) over [a, b] clipped to the sphere
+/// [m^3]. Row solid fractions of a bed (CoupledRun::bed_height, the rain-down plug).
+double sphere_slab_volume(double y_c, double R, double a, double b);
+
 /// Volume of a sphere of radius R centred at the origin with x > a and y > b (z unbounded).
 double sphere_quadrant_volume(double R, double a, double b);
 /// Volume of that sphere inside x0 <= x <= x1, y0 <= y <= y1: the exact method's kernel.
