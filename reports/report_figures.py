@@ -345,17 +345,22 @@ def figure5(results, theory, path):
     records = results.get("cases", [])
     notes = []
     any_data = False
-    for quantity, marker, color, label in (
-            ("interface-speed-tracked", "o", "k", "DEM-CFD, tracked edge"),
-            ("interface-speed-paper", "s", "C1", "DEM-CFD, paper's method")):
-        sel = [r for r in records if r.get("quantity") == quantity
-               and r.get("measured") is not None
-               and isinstance((r.get("details") or {}).get("excess"), (int, float))]
-        if sel:
+    # One record per velocity (interface-speed-paper) scores speed / u_D on a band; the speeds
+    # themselves are details.speed (the paper's measure) and details.speed_tracked [m/s].
+    sel = [r for r in records if r.get("quantity") == "interface-speed-paper"
+           and isinstance((r.get("details") or {}).get("excess"), (int, float))]
+    for key, marker, color, label in (
+            ("speed_tracked", "o", "k", "DEM-CFD, tracked lower edge"),
+            ("speed", "s", "C1", "DEM-CFD, paper's method")):
+        pts = [(r["details"]["excess"], r["details"][key]) for r in sel
+               if isinstance(r["details"].get(key), (int, float))]
+        if pts:
             any_data = True
-            ax.plot([r["details"]["excess"] * MM for r in sel], [r["measured"] * MM for r in sel],
+            ax.plot([p[0] * MM for p in pts], [p[1] * MM for p in pts],
                     marker, mfc="none" if marker == "s" else color, color=color, label=label)
-    fits = [r for r in records if r.get("case") == "rain-down-fit" and r.get("measured") is not None]
+    fits = [r for r in records if str(r.get("case", "")).endswith("rain-down-fit")
+            and str(r.get("quantity", "")).startswith("u_D-intercept")
+            and isinstance((r.get("details") or {}).get("intercept"), (int, float))]
     u_d_theory = None
     for i, r in enumerate(fits):
         details = r.get("details") or {}
@@ -371,21 +376,16 @@ def figure5(results, theory, path):
         any_data = True
         x = np.linspace(0.0, max(excess), 20)
         color = "k" if "tracked" in r["quantity"] else "C1"
-        ax.plot(x * MM, (r["measured"] + slope * x) * MM, "-", color=color, lw=0.9,
-                label=f"fit {r['quantity']}: intercept {r['measured'] * MM:.3g} mm/s")
-        notes.append(f"{r['quantity']}: intercept {r['measured'] * MM:.4g} mm/s over "
+        icpt = details["intercept"]
+        ax.plot(x * MM, (icpt + slope * x) * MM, "-", color=color, lw=0.9,
+                label=f"fit {r['quantity']}: intercept {icpt * MM:.3g} mm/s")
+        notes.append(f"{r['quantity']}: intercept {icpt * MM:.4g} mm/s over "
                      f"{len(excess)} velocities (R^2 = {details.get('r2', float('nan')):.4f})")
     if u_d_theory is None and theory:
         u_d_theory = theory.get("u_D_eps0")
     if u_d_theory is not None:
         ax.plot([0], [u_d_theory * MM], "D", color="C0", ms=8,
                 label=f"Eq. (8) u_D = {u_d_theory * MM:.3g} mm/s")
-    if theory and theory.get("rain_down_model") and theory.get("u_mf") is not None:
-        model = theory["rain_down_model"]
-        ax.plot((np.asarray(model["U"]) - theory["u_mf"]) * MM, _mm(model["speed"]), "-.",
-                color="C0", lw=1, label="model dynamic_shock_speed(U)")
-        notes.append(f"model curve against U - u_mf with u_mf = {theory['u_mf'] * MM:.3g} mm/s "
-                     "(theory/alumina-air.json)")
     ax.plot([0], [PAPER_RAIN_FIT * MM], "*", color="C3", ms=11,
             label="paper, quoted: fit intercept 37.7 mm/s")
     ax.plot([0], [PAPER_RAIN_EQ8 * MM], "x", color="C3", ms=9,
@@ -402,8 +402,9 @@ def figure5(results, theory, path):
     ax.grid(True, alpha=0.3)
     _save(fig, path)
     head = ("Points: interface speed of each rain-down run against its excess velocity U - u_mf "
-            "(u_mf at the plug voidage, details.excess), by the tracked lower edge (filled) "
-            "and the paper's plug-thickness over detachment time (open); lines: the linear "
+            "(u_mf at the measured plug-interior voidage, details.excess), by the tracked lower "
+            "edge (filled) and the paper's plug thickness over detachment time (open); no theory "
+            "curve: only the limit u_D at U -> u_mf is theory (Eq. 8); lines: the linear "
             "fits of the rain-down-fit records, whose intercept is the measured u_D; diamond: "
             "Eq. (8) at the plug voidage (theory)")
     tail = (". Paper (quoted): fit intercept 37.7 mm/s (R^2 = 0.9754) and Eq. (8) 34.6 mm/s.")

@@ -144,21 +144,6 @@ double ParticleBed::kinematic_shock_speed(double eps_below, double eps_above, do
   return (phi_b * v_b - phi_a * v_a) / (phi_b - phi_a);
 }
 
-double ParticleBed::dynamic_shock_speed(double U) const {
-  const double u_mf_ = u_mf();
-  if (!(U >= u_mf_ && U < u_t_))
-    throw std::invalid_argument("U = " + num(U) +
-                                " m/s is outside the allowed range [u_mf, u_t) = [" + num(u_mf_) +
-                                ", " + num(u_t_) + ") m/s for the rain-down shock");
-  // Rankine-Hugoniot conditions of the PBM's particle phase (docs/theory.md): plug (phi0, v=0)
-  // above, raining suspension (phi1 = 1 - eps_eq(U)) below, particle pressure P with
-  // dP/dphi = rho_p u_D^2 = rho_p c phi, so [P]/[phi] = rho_p c (phi0 + phi1)/2 and
-  //   s^2 = phi1 [P] / (rho_p phi0 [phi]) = u_D(eps0)^2 phi1 (phi0 + phi1) / (2 phi0^2).
-  const double phi0 = 1.0 - eps0_;
-  const double phi1 = U == u_mf_ ? phi0 : 1.0 - eps_eq(U);
-  return u_D(eps0_) * std::sqrt(phi1 * (phi0 + phi1) / (2.0 * phi0 * phi0));
-}
-
 std::vector<SweepRow> ParticleBed::sweep(int n) const {
   require_in_range("sweep points", n, 2, 1e6, "", Bounds::closed_closed);
   std::vector<SweepRow> rows;

@@ -98,11 +98,6 @@ TEST_CASE("wave and shock speeds", "[pbm]") {
   const double eps = 0.5, U = bed.U_eq(eps);
   CHECK(bed.kinematic_shock_speed(eps, eps + 1e-6, U) == Approx(bed.u_K(eps)).epsilon(1e-5));
   CHECK(bed.kinematic_shock_speed(eps, eps, U) == Approx(bed.u_K(eps)).epsilon(1e-12));
-  // Rain-down shock: u_D(eps0) as U -> u_mf (paper, Fig. 5), decreasing with U.
-  CHECK(bed.dynamic_shock_speed(bed.u_mf()) == Approx(bed.u_D(0.455)).epsilon(1e-14));
-  CHECK(bed.dynamic_shock_speed(bed.u_mf() * (1 + 1e-9)) ==
-        Approx(bed.u_D(0.455)).epsilon(1e-6));
-  CHECK(bed.dynamic_shock_speed(1.5 * bed.u_mf()) < bed.dynamic_shock_speed(1.2 * bed.u_mf()));
 }
 
 TEST_CASE("bad input names the key - the value and the range", "[pbm][errors]") {
@@ -112,5 +107,4 @@ TEST_CASE("bad input names the key - the value and the range", "[pbm][errors]") 
   const ParticleBed bed(alumina, "difelice", 0.46);
   CHECK_THROWS_WITH(bed.eps_eq(1.0), Catch::Contains("U = 1") && Catch::Contains("u_t"));
   CHECK_THROWS_WITH(bed.U_eq(0.0), Catch::Contains("eps = 0"));
-  CHECK_THROWS_WITH(bed.dynamic_shock_speed(1e-3), Catch::Contains("u_mf"));
 }

@@ -78,7 +78,7 @@ nlohmann::json theory_json(const theory::Material& m, const std::string& source,
   };
   if (sweep > 0) {
     // The curves the report draws: the equilibrium expansion and both wave speeds against
-    // eps (Figs. 1 and 3), and the rain-down model s(U) over (u_mf, 2 u_mf] (Fig. 5).
+    // eps (Figs. 1 and 3). Fig. 5 has no theory curve: only its limit u_D(eps0) is theory.
     nlohmann::json sw{{"eps", nlohmann::json::array()}, {"U_eq", nlohmann::json::array()},
                       {"u_K", nlohmann::json::array()}, {"u_D", nlohmann::json::array()}};
     for (const auto& r : bed.sweep(sweep)) {
@@ -88,13 +88,6 @@ nlohmann::json theory_json(const theory::Material& m, const std::string& source,
       sw["u_D"].push_back(r.u_D);
     }
     j["sweep"] = sw;
-    nlohmann::json rd{{"U", nlohmann::json::array()}, {"speed", nlohmann::json::array()}};
-    for (int i = 1; i <= sweep; ++i) {
-      const double U = bed.u_mf() * (1.0 + static_cast<double>(i) / sweep);
-      rd["U"].push_back(U);
-      rd["speed"].push_back(bed.dynamic_shock_speed(U));
-    }
-    j["rain_down_model"] = rd;
   }
   return j;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // The Particle Bed Model of one material and closure as JSON: what `fluidbed theory --json`
 // prints and what `fluidbed verify` writes beside its results (DIR/theory/<scene>.json) for the
-// report's theory curves. `sweep` > 0 adds the curves (sweep: eps, U_eq, u_K, u_D;
-// rain_down_model: U, speed) with that many points.
+// report's theory curves. `sweep` > 0 adds the curves (sweep: eps, U_eq, u_K, u_D) with
+// that many points.
 #include "fluidbed/theory/material.hpp"
 
 #include <nlohmann/json.hpp>

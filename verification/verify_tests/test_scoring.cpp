@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <vector>
@@ -179,4 +180,85 @@ TEST_CASE("rain_down_interface recovers the interface speed and the u_D intercep
   // about 0.2/3 = 7 %, which the intercept shows.
   const auto fq = fit_line(excess, paper);
   CHECK(fq.intercept == Approx(uD * 3.0 / 2.8).epsilon(0.03));
+}
+
+namespace {
+// A hexagonal monolayer plug of `rows` rows of `cols` touching spheres (diameter d) hanging from
+// the top grid at y = top: row 0 touches the grid. Returns x, y; R is d/2 for all.
+void hex_plug(int cols, int rows, double d, double top, std::vector<double>& x,
+              std::vector<double>& y) {
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      x.push_back((c + (r % 2 ? 1.0 : 0.5)) * d);
+      y.push_back(top - 0.5 * d - r * std::sqrt(3.0) / 2.0 * d);
+    }
+}
+}  // namespace
+
+TEST_CASE("plug_members keeps the plug and leaves out detached particles", "[scoring]") {
+  const double d = 70e-6, top = 6e-3;
+  const int cols = 30, rows = 20;
+  const double width = (cols + 0.5) * d;
+  std::vector<double> x, y;
+  hex_plug(cols, rows, d, top, x, y);
+  const std::size_t n_plug = x.size();
+  // A chain of two particles hanging in contact under the plug's lowest row: members.
+  const double y_low = y.back();
+  x.push_back(x.back());
+  y.push_back(y_low - d);
+  x.push_back(x.back());
+  y.push_back(y_low - 2 * d);
+  // A row that has left: 0.3 d below the chain, and a particle falling far below: not members.
+  for (int c = 0; c < cols; ++c) {
+    x.push_back((c + 0.5) * d);
+    y.push_back(y_low - 3.3 * d);
+  }
+  x.push_back(0.5 * width);
+  y.push_back(1e-3);
+  const std::vector<double> R(x.size(), 0.5 * d);
+  const auto m = plug_members(x, y, R, width, false, top);
+  std::size_t count = 0;
+  for (char c : m) count += c ? 1 : 0;
+  CHECK(count == n_plug + 2);
+  for (std::size_t i = 0; i < n_plug + 2; ++i) CHECK(m[i] == 1);
+  // Periodic: a plug split across the seam is still one plug (seeds are on both sides anyway);
+  // a particle touching the plug only across the seam is a member.
+  std::vector<double> xs = {0.2 * d, width - 0.3 * d}, ys = {top - 0.5 * d, top - 0.5 * d - 0.6 * d};
+  const std::vector<double> Rs(2, 0.5 * d);
+  const auto mp = plug_members(xs, ys, Rs, width, true, top);
+  CHECK(mp[1] == 1);
+  const auto mw = plug_members(xs, ys, Rs, width, false, top);
+  CHECK(mw[1] == 0);
+}
+
+TEST_CASE("plug_state measures the interior solid fraction of a synthetic plug", "[scoring]") {
+  // Reference: a hexagonal monolayer of touching spheres one diameter deep has the solid
+  // fraction pi / (3 sqrt 3) = 0.6046 (area sqrt(3)/2 d^2 per sphere of volume pi d^3 / 6).
+  // Tolerance 1 %: the finite width (half a diameter of empty edge per row) and the slab
+  // ends; the interior leaves out the grid row and the bottom row.
+  const double d = 70e-6, top = 6e-3;
+  const int cols = 40, rows = 30;
+  const double width = cols * d + 0.5 * d, depth = d;
+  std::vector<double> x, y;
+  hex_plug(cols, rows, d, top, x, y);
+  const std::vector<double> R(x.size(), 0.5 * d);
+  const std::vector<char> all(x.size(), 1);
+  const auto st = plug_state(y, R, all, width, depth, top, d);
+  const double phi_hex = std::numbers::pi / (3.0 * std::sqrt(3.0));
+  const double phi_ref = phi_hex * cols / (cols + 0.5);  // the half-diameter gap at one wall
+  CHECK(st.members == cols * rows);
+  CHECK(st.phi_interior == Approx(phi_ref).epsilon(0.01));
+  CHECK(st.interior_slabs >= 20);
+  // The equivalent thickness is the lattice height rows * sqrt(3)/2 d within a diameter.
+  CHECK(st.thickness == Approx(rows * std::sqrt(3.0) / 2.0 * d).margin(d));
+  // Without members: nothing.
+  const std::vector<char> none(x.size(), 0);
+  CHECK(plug_state(y, R, none, width, depth, top, d).members == 0);
+}
+
+TEST_CASE("score_below is a one-sided bound", "[scoring]") {
+  CHECK(score_below(-0.3, 0.0).pass);
+  CHECK_FALSE(score_below(0.0, 0.0).pass);
+  CHECK(score_below(0.2, 0.0).error == Approx(0.2));
+  CHECK_FALSE(score_below(std::nan(""), 0.0).pass);
 }

@@ -1,8 +1,11 @@
 #include "fluidbed/verification/scoring.hpp"
 
+#include "fluidbed/solver/coupling/voidage.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace fluidbed::verification {
@@ -279,6 +282,100 @@ std::optional<double> plug_lower_edge(std::span<const double> phi, double dy, do
   return (j + 0.5 - frac) * dy;
 }
 
+std::vector<char> plug_members(std::span<const double> x, std::span<const double> y,
+                               std::span<const double> R, double width, bool periodic_x,
+                               double top, double gap) {
+  require_same_size(x.size(), y.size(), "plug_members");
+  require_same_size(x.size(), R.size(), "plug_members");
+  const std::size_t n = x.size();
+  std::vector<char> member(n, 0);
+  if (n == 0) return member;
+  const double R_max = *std::max_element(R.begin(), R.end());
+  const double reach = 2.0 * R_max * (1.0 + gap);
+  if (!(width > 0) || !(reach > 0)) throw std::invalid_argument("plug_members: width and R must be positive");
+  // Cell list in x and y: neighbours of a particle lie in the 3 x 3 cells around its own.
+  const int nx = std::max(1, static_cast<int>(width / reach));
+  double y_min = y[0], y_max = y[0];
+  for (double v : y) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+  const int ny = std::max(1, static_cast<int>((y_max - y_min) / reach) + 1);
+  const double cx = width / nx;
+  auto cell_x = [&](double v) { return std::clamp(static_cast<int>(v / cx), 0, nx - 1); };
+  auto cell_y = [&](double v) { return std::clamp(static_cast<int>((v - y_min) / reach), 0, ny - 1); };
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
+  for (std::size_t i = 0; i < n; ++i)
+    cells[static_cast<std::size_t>(cell_y(y[i]) * nx + cell_x(x[i]))].push_back(i);
+  std::vector<std::size_t> queue;
+  for (std::size_t i = 0; i < n; ++i)
+    if (y[i] + R[i] >= top - 2.0 * R[i] * gap) {
+      member[i] = 1;
+      queue.push_back(i);
+    }
+  while (!queue.empty()) {
+    const std::size_t a = queue.back();
+    queue.pop_back();
+    const int ia = cell_x(x[a]), ja = cell_y(y[a]);
+    for (int dj = -1; dj <= 1; ++dj) {
+      const int j = ja + dj;
+      if (j < 0 || j >= ny) continue;
+      for (int di = -1; di <= 1; ++di) {
+        int i = ia + di;
+        if (periodic_x) i = (i + nx) % nx;
+        else if (i < 0 || i >= nx) continue;
+        for (std::size_t b : cells[static_cast<std::size_t>(j * nx + i)]) {
+          if (member[b]) continue;
+          double dx = std::abs(x[a] - x[b]);
+          if (periodic_x) dx = std::min(dx, width - dx);
+          const double dy = y[a] - y[b], lim = (R[a] + R[b]) * (1.0 + gap);
+          if (dx * dx + dy * dy <= lim * lim) {
+            member[b] = 1;
+            queue.push_back(b);
+          }
+        }
+      }
+    }
+  }
+  return member;
+}
+
+PlugState plug_state(std::span<const double> y, std::span<const double> R,
+                     std::span<const char> members, double width, double depth, double top,
+                     double slab) {
+  require_same_size(y.size(), R.size(), "plug_state");
+  require_same_size(y.size(), members.size(), "plug_state");
+  if (!(slab > 0) || !(width > 0) || !(depth > 0))
+    throw std::invalid_argument("plug_state: slab, width and depth must be positive");
+  PlugState st;
+  double y_low = top;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (members[i]) {
+      ++st.members;
+      st.volume += 4.0 / 3.0 * std::numbers::pi * R[i] * R[i] * R[i];
+      y_low = std::min(y_low, y[i] - R[i]);
+    }
+  if (st.members == 0) return st;
+  const int n_slabs = std::max(1, static_cast<int>(std::ceil((top - y_low) / slab)));
+  std::vector<double> phi(static_cast<std::size_t>(n_slabs), 0.0);  // k = 0 at the top
+  const double slab_volume = width * depth * slab;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (!members[i]) continue;
+    const int k_hi = std::clamp(static_cast<int>((top - (y[i] + R[i])) / slab), 0, n_slabs - 1);
+    const int k_lo = std::clamp(static_cast<int>((top - (y[i] - R[i])) / slab), 0, n_slabs - 1);
+    for (int k = k_hi; k <= k_lo; ++k)
+      phi[static_cast<std::size_t>(k)] +=
+          coupling::sphere_slab_volume(y[i], R[i], top - (k + 1) * slab, top - k * slab) / slab_volume;
+  }
+  const double densest = *std::max_element(phi.begin(), phi.end());
+  int edge = 0;  // slabs 0 .. edge-1 are the plug
+  while (edge < n_slabs && phi[static_cast<std::size_t>(edge)] >= 0.5 * densest) ++edge;
+  int first = 1, last = edge - 2;  // leave out the grid row and the part-filled lowest slab
+  if (last < first) first = 0, last = edge - 1;
+  for (int k = first; k <= last; ++k) st.phi_interior += phi[static_cast<std::size_t>(k)];
+  st.interior_slabs = last - first + 1;
+  st.phi_interior /= st.interior_slabs;
+  st.thickness = st.volume / (width * depth * st.phi_interior);
+  return st;
+}
+
 RainDownMeasure rain_down_interface(std::span<const double> t,
                                     std::span<const std::optional<double>> edge, double t_drop,
                                     double top, double lo, double hi) {
@@ -317,6 +414,12 @@ Score score_relative(double measured, double theory, double tolerance) {
   s.error = theory != 0 ? std::abs(measured - theory) / std::abs(theory)
                         : std::numeric_limits<double>::infinity();
   s.pass = std::isfinite(measured) && s.error <= tolerance;
+  return s;
+}
+
+Score score_below(double measured, double bound) {
+  Score s{measured, bound, std::max(0.0, measured - bound), 0.0, false, false};
+  s.pass = std::isfinite(measured) && measured < bound;
   return s;
 }
 

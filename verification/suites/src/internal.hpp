@@ -32,10 +32,11 @@ nlohmann::json make_record(const CaseSpec& spec, const std::string& scenario,
 scene::Scene build_scene(const CaseSpec& spec, const std::string& closure);
 
 /// The quick suite's glass column (10 s, step 1.2 -> 1.5 mm/s at 5 s), 2D alumina bed at U
-/// (0.25 s) and rain-down plug dropped to U; unnamed, no expectations.
+/// (0.25 s) and the walled 2D rain-down plug (30 d wide) dropped to U_over_umf x u_mf of the
+/// plug; unnamed, no expectations.
 CaseSpec glass_column_case();
 CaseSpec alumina_2d_case(double U);
-CaseSpec rain_down_case(double U);
+CaseSpec rain_down_case(double U_over_umf);
 
 /// Kind::extreme: runs the case in this process and classifies its outcome (studies.cpp).
 nlohmann::json run_extreme_case(const CaseSpec& spec, const std::string& dir,

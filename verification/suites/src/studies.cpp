@@ -110,7 +110,8 @@ std::vector<CaseSpec> trade_cases() {
   {
     // water-step: the quick suite's glass column, shortened: fluidized at 1.2 mm/s, stepped to
     // 1.5 mm/s at 4 s (Fig. 2), 8 s. Base: E = 1e7 Pa, dt = 5e-6 s, automatic coupling
-    // interval (20), 1 x 60 cells, exact voidage, planar, 1D, 2 mm / 600 particles.
+    // interval (20), 1 x 60 cells, kernel voidage (the reference: exact volumes lock the
+    // surface to cell faces), planar, 1D, 2 mm / 600 particles.
     CaseSpec c = glass_column_case();
     c.doc = "trade: water column, step 1.2 -> 1.5 mm/s";
     c.t_step = 4.0;
@@ -124,7 +125,7 @@ std::vector<CaseSpec> trade_cases() {
                E_variant(1e6, E0, dt0), E_variant(1e8, E0, dt0, true),
                interval_variant(5, true), interval_variant(50),
                grid_variant(1, 30), grid_variant(1, 120, true),
-               {"voidage_method", "kernel", std::nullopt, {"fluid.voidage_method=kernel"}, false},
+               {"voidage_method", "exact", std::nullopt, {"fluid.voidage_method=exact"}, false},
                {"mode", "full3d", std::nullopt, {"particles.mode=full3d"}, true},
                {"fluid_dim", "2D (5 x 60)", 5.0, {"fluid.nx=5"}, true},
                width_variant(1e-3, 300, 1, false, 0.9), width_variant(4e-3, 1200, 1, true)});
@@ -149,22 +150,26 @@ std::vector<CaseSpec> trade_cases() {
                width_variant(0.75e-3, 600, 5), width_variant(3e-3, 2400, 20, true)});
   }
   {
-    // rain-down-5: the quick suite's 1D alumina plug dropped to 5 mm/s; the interface speed.
-    // Base: E = 1e8 Pa, dt = 5e-7 s, automatic interval, 1 x 30 cells, exact, planar, 1D,
-    // 0.7 mm / 300 particles.
-    CaseSpec c = rain_down_case(5.0e-3);
-    c.doc = "trade: 1D alumina rain-down at 5 mm/s";
+    // rain-down-1.5: the quick suite's walled 2D plug, narrowed to 30 d, dropped to 1.5 u_mf
+    // of its measured interior; the paper's interface speed (plug thickness / detachment time,
+    // over u_D). Base: E = 1e8 Pa, dt = 5e-7 s, automatic interval, 10 x 20 cells, exact,
+    // planar, 2D, 2.1 mm (30 d) / 945 particles; the width knob's finest is the quick suite's
+    // 5 mm.
+    CaseSpec c = rain_down_case(1.5);
+    c.sets = cat({short_fall, {"particles.count=945", "dem.box_width=2.1e-3",
+                               "dem.box_height=0.006", "fluid.nx=10", "fluid.ny=20"}});
+    c.doc = "trade: 2D walled alumina rain-down at 1.5 u_mf";
     const double E0 = 1e8, dt0 = 5e-7;
-    add_group(v, c, "rain-down-5", {{"interface-speed-tracked", "rain-down-5-speed"}},
-              {"voidage_method"},
+    add_group(v, c, "rain-down-1.5", {{"interface-speed-paper", "rain-down-1.5-speed"}},
+              {"voidage_method", "fluid_dim"},
               {dt_variant(2.5e-7, true), dt_variant(1e-6),
                E_variant(1e7, E0, dt0), E_variant(1e9, E0, dt0, true),
                interval_variant(100, true), interval_variant(300),
-               grid_variant(1, 15), grid_variant(1, 60, true),
+               grid_variant(5, 10), grid_variant(20, 40, true),
                {"voidage_method", "kernel", std::nullopt, {"fluid.voidage_method=kernel"}, false},
                {"mode", "full3d", std::nullopt, {"particles.mode=full3d"}, true},
-               {"fluid_dim", "2D (4 x 30)", 4.0, {"fluid.nx=4"}, true},
-               width_variant(0.35e-3, 150, 1), width_variant(1.4e-3, 600, 1, true)});
+               {"fluid_dim", "1D (1 x 20)", 1.0, {"fluid.nx=1"}, false},
+               width_variant(1.05e-3, 472, 5), width_variant(5e-3, 2250, 25, true)});
   }
   return v;
 }
@@ -618,7 +623,9 @@ json trade_table(const std::vector<CaseSpec>& specs, const std::map<std::string,
           e["unit"] = rec->at("unit");
           e["measured"] = m;
           e["theory"] = th;
-          e["error_pbm"] = signed_rel(m, th);
+          // A record scored on a band (rain-down speeds) has no PBM value to be off from.
+          const bool band = rec->contains("details") && rec->at("details").contains("band");
+          e["error_pbm"] = band ? json(nullptr) : json(signed_rel(m, th));
           e["reference_value"] = ref_rec ? ref_rec->at("measured") : json(nullptr);
           e["error_finest"] =
               ref_rec ? json(signed_rel(m, ref_rec->at("measured").get<double>())) : json(nullptr);

@@ -68,9 +68,6 @@ class ParticleBed {
   /// Eq. (7) for a start from the packed bed at rest: u1 = u_mf (spec README item 8).
   double surface_speed_from_packed(double u2) const { return surface_speed(u_mf(), u2); }
 
-  /// Speed of the rain-down (dynamic) shock at fluid velocity U (see docs/theory.md).
-  double dynamic_shock_speed(double U) const;
-
   /// eps, U_eq, u_K, u_D from eps0 towards 1 (n rows, last at 1 - (1-eps0)/n).
   std::vector<SweepRow> sweep(int n) const;
 

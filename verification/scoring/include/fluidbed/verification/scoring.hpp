@@ -1,6 +1,7 @@
 #pragma once
-// Scoring of DEM-CFD results against the Particle Bed Model: pure functions on time series and
-// voidage fields, no solver, no I/O. Every function is unit-tested on synthetic inputs with a
+// Scoring of DEM-CFD results against the Particle Bed Model: pure functions on time series,
+// voidage fields and particle positions (no solver state, no I/O; sphere-slab volumes come from
+// the solver's coupling geometry). Every function is unit-tested on synthetic inputs with a
 // known answer (verification/verify_tests). SI units throughout.
 //
 //   fit_line               least squares y = a + b t, with R^2 and the slope's standard error
@@ -8,9 +9,12 @@
 //   steady_stats           mean voidage, spatial and temporal spread over a time window
 //   find_bubbles           connected high-voidage regions of one voidage field
 //   classify_regime        bubbles tracked over snapshots: homogeneous or bubbling
-//   plug_lower_edge        lower edge of a plug packed against the top grid (rain-down)
+//   plug_lower_edge        lower edge of a plug packed against the top grid, from row fractions
+//   plug_members           the particles connected to the top grid (rain-down plug)
+//   plug_state             the plug's interior solid fraction and equivalent thickness
 //   rain_down_interface    the interface speed two ways (paper's and tracked)
 //   score_relative / score_absolute   a measured value against theory with a tolerance
+//   score_below            a measured value against a one-sided bound
 #include <optional>
 #include <span>
 #include <string>
@@ -150,6 +154,32 @@ std::vector<double> row_solid_fraction(const VoidageField& field);
 std::optional<double> plug_lower_edge(std::span<const double> phi_rows, double dy,
                                       double threshold);
 
+/// The particles of a plug held against the top grid at y = top (rain-down): those connected
+/// to the grid through chains of near-contacts, a pair being near when its centre distance is
+/// at most (R_i + R_j)(1 + gap); the chains start at the particles with y + R >= top - 2 R gap.
+/// A particle that has left the plug (falling, or resting on nothing) is not a member, however
+/// close its row. x in [0, width), periodic across the width when periodic_x. 1 = member.
+std::vector<char> plug_members(std::span<const double> x, std::span<const double> y,
+                               std::span<const double> R, double width, bool periodic_x,
+                               double top, double gap = 0.05);
+
+struct PlugState {
+  int members = 0;           ///< particles in the plug
+  double volume = 0;         ///< their solid volume [m^3]
+  double phi_interior = 0;   ///< solid fraction of the plug interior [-] (0: no interior)
+  int interior_slabs = 0;    ///< slabs averaged for phi_interior
+  double thickness = 0;      ///< volume / (width depth phi_interior) [m] (0 without interior)
+};
+/// The plug of `members` (plug_members) in slabs `slab` high from the top down: each slab's
+/// solid fraction is the members' exact sphere-slab volume over width x depth x slab. The plug
+/// reaches down to the first slab below half of the densest slab; its interior leaves out the
+/// top slab (the ordered row at the grid) and the lowest slab above that edge (part-filled),
+/// and phi_interior is the mean over the slabs in between (all slabs above the edge when
+/// fewer than three).
+PlugState plug_state(std::span<const double> y, std::span<const double> R,
+                     std::span<const char> members, double width, double depth, double top,
+                     double slab);
+
 struct RainDownMeasure {
   double H_plug0 = 0;       ///< initial plug thickness [m] (box top - edge at the drop)
   double t_detach = 0;      ///< time from the drop until the top row leaves the plug [s]
@@ -177,5 +207,8 @@ struct Score {
 };
 Score score_relative(double measured, double theory, double tolerance);
 Score score_absolute(double measured, double theory, double tolerance);
+/// A one-sided bound: passes when measured < bound (finite). theory = bound, tolerance = 0,
+/// error = max(0, measured - bound) (how far beyond the bound), relative = false.
+Score score_below(double measured, double bound);
 
 }  // namespace fluidbed::verification

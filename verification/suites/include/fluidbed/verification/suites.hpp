@@ -47,7 +47,10 @@ struct ExtremeInfo {
   std::string expected_outcome;      ///< stable-accurate, refused or stopped
   Check check = Check::packed_at_rest;
   double tolerance = 0.02;           ///< relative, on the check
-  double U_over_umf = 0;             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
+  double U_over_umf = 0;
+  /// Rain-down: the cases of one fit of speed against U - u_mf (aggregate_records); the fit's
+  /// records are named `<fit_group>-fit/...`.
+  std::string fit_group = "rain-down";             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
   std::string reason;                ///< why this check and tolerance
 };
 
@@ -70,7 +73,8 @@ struct CaseSpec {
   double u1 = 0, u2 = 0;           ///< inlet velocities [m/s]; u2 = 0: no second step
   double t_step = 0;               ///< time of the step u1 -> u2 [s]
   double steady_window = 1;        ///< length of the steady windows (before t_step, at the end) [s]
-  double slope_fraction = 0.4;     ///< Eq. (7) fit until this fraction of the predicted change
+  double slope_fraction = 0.4;     ///< Eq. (7) fit from packed until this fraction of the predicted change
+  double steady_slope_fraction = 0.4;  ///< the same for the step from the steady state
   double slope_tolerance = 0.05;
   double voidage_tolerance = 0.02;
   // regime
@@ -79,7 +83,13 @@ struct CaseSpec {
   double snapshot_interval = 2e-3; ///< [s]
   // rain-down
   double U_pack = 0;               ///< velocity packing the bed against the top grid [m/s]
-  double t_drop = 0;               ///< time of the drop to U [s]
+  double t_drop = 0;               ///< time of the drop [s]
+  /// Rain-down: the inlet after the drop is U_over_umf x u_mf(eps_plug), eps_plug measured on
+  /// the packed plug's interior at t_drop (the velocity is chosen by the run, not fixed).
+  double U_over_umf = 0;
+  /// Rain-down: the cases of one fit of speed against U - u_mf (aggregate_records); the fit's
+  /// records are named `<fit_group>-fit/...`.
+  std::string fit_group = "rain-down";
   std::vector<Expectation> expected;  ///< records not listed are expected to pass
   std::optional<TradeInfo> trade;      ///< suite "trade" only: records are informational
   std::optional<ExtremeInfo> extreme;  ///< Kind::extreme only
