@@ -191,12 +191,22 @@ std::vector<CaseSpec> quick_cases() {
     c.name = "glass-column";
     v.push_back(c);
   }
-  {
-    // glass-column-down: the same column stepped down, 1.2 -> 0.9 mm/s (Fig. 2's other step).
+  // glass-step-1.5 and glass-step-0.9: Fig. 2's two steps from a steady bed at 1.2 mm/s, in a
+  // walled 2D bed as the paper's: 1200 glass spheres, 3.6 mm (18 d) x 3 cm, 6 x 50 cells
+  // (0.6 mm), kernel voidage; steady over [4, 5] s, the step at 5 s, 8.5 s. Eq. (7) with the
+  // inlet velocities, fitted from the step to 60 % of the predicted change, 5 %.
+  for (double u2 : {1.5e-3, 0.9e-3}) {
     CaseSpec c = glass_column_case();
-    c.name = "glass-column-down";
-    c.u2 = 0.9e-3;
-    c.doc = "1D glass-water column: Eq. (7) for the step 1.2 -> 0.9 mm/s from steady";
+    c.name = "glass-step-" + str(u2 * 1e3);
+    c.sets = cat({soft_water, short_fall,
+                  {"particles.count=1200", "dem.box_width=3.6e-3", "dem.box_height=0.03",
+                   "fluid.nx=6", "fluid.ny=50", "fluid.voidage_method=kernel"}});
+    c.u2 = u2;
+    c.duration = 8.5;
+    c.steady_slope_fraction = 0.6;
+    c.score_from_packed = false;  // the 1D glass-column scores the rise from packed
+    c.doc = "2D walled glass-water bed: Eq. (7) for the step 1.2 -> " + str(u2 * 1e3) +
+            " mm/s from steady (Fig. 2)";
     v.push_back(c);
   }
   {
@@ -268,7 +278,9 @@ std::vector<CaseSpec> paper_cases() {
     c.name = "paper-water-step-1.2-" + str(u2 * 1e3);
     c.kind = Kind::column;
     c.scene = "water-glass";
-    c.sets = cat({short_fall, {"dem.dt=2.5e-6"}});
+    // Kernel voidage, as the quick columns (exact volumes lock the surface to cell faces).
+    c.sets = cat({short_fall, {"dem.dt=2.5e-6", "fluid.voidage_method=kernel"}});
+    c.steady_slope_fraction = 0.8;
     c.doc = "Fig. 2: step 1.2 -> " + str(u2 * 1e3) + " mm/s from steady";
     c.u1 = 1.2e-3;
     c.u2 = u2;
@@ -676,7 +688,7 @@ json analyse_column(const CaseSpec& spec, const Driven& d, const theory::Particl
     return tt.size() >= 2 ? fit_line(tt, hh).slope : 0.0;
   };
   // 1. From packed: u1 = U_eq(eps0 measured) = u_mf(eps0).
-  {
+  if (spec.score_from_packed) {
     const double eps_start = eb.front();
     const double eps2 = bed.eps_eq(spec.u1);
     const double dH = H.front() * ((1 - eps_start) / (1 - eps2) - 1);
@@ -694,7 +706,7 @@ json analyse_column(const CaseSpec& spec, const Driven& d, const theory::Particl
   if (spec.u2 <= 0) return recs;
   // 2. Steady at u1 over [t_step - window, t_step].
   const auto st = steady_stats(t, eb, es, H, spec.t_step - spec.steady_window, spec.t_step);
-  {
+  if (spec.score_from_packed) {
     const double th = bed.eps_eq(spec.u1);
     recs.push_back(make_record(
         spec, "steady-expansion", "steady-voidage-u1", "-",

@@ -47,10 +47,7 @@ struct ExtremeInfo {
   std::string expected_outcome;      ///< stable-accurate, refused or stopped
   Check check = Check::packed_at_rest;
   double tolerance = 0.02;           ///< relative, on the check
-  double U_over_umf = 0;
-  /// Rain-down: the cases of one fit of speed against U - u_mf (aggregate_records); the fit's
-  /// records are named `<fit_group>-fit/...`.
-  std::string fit_group = "rain-down";             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
+  double U_over_umf = 0;             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
   std::string reason;                ///< why this check and tolerance
 };
 
@@ -75,6 +72,9 @@ struct CaseSpec {
   double steady_window = 1;        ///< length of the steady windows (before t_step, at the end) [s]
   double slope_fraction = 0.4;     ///< Eq. (7) fit from packed until this fraction of the predicted change
   double steady_slope_fraction = 0.4;  ///< the same for the step from the steady state
+  /// Score the rise from the packed bed and the steady voidage at u1 (false: a second step of
+  /// a column whose first 5 s another case already scores)
+  bool score_from_packed = true;
   double slope_tolerance = 0.05;
   double voidage_tolerance = 0.02;
   // regime
