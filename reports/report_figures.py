@@ -398,7 +398,7 @@ def figure5(results, theory, path):
     ax.set_xlim(left=-0.2)
     ax.set_ylim(bottom=0)
     ax.set_title("Fig. 5: rain-down shock speed")
-    ax.legend(fontsize=6.5, loc="center right")
+    ax.legend(fontsize=6.5, loc="upper right")
     ax.grid(True, alpha=0.3)
     _save(fig, path)
     head = ("Points: interface speed of each rain-down run against its excess velocity U - u_mf "

@@ -85,9 +85,11 @@ std::vector<Param> build_table() {
       number("fluid.eps_floor", "-", 0.25, 0, 1, "lower limit of the cell voidage", false, false),
       number("fluid.eps_ceiling", "-", 1.0, 0, 1, "upper limit of the cell voidage", false, true),
       integer("coupling.interval", 0, 0, 1e6,
-              "DEM steps per fluid step; 0: derived as coupling.relaxation_fraction times the "
-              "particle relaxation time at the packed voidage, at most 0.9 x the fluid's "
-              "explicit limit (convection at the top inlet velocity, viscous diffusion)"),
+              "DEM steps per fluid step; 0: automatic, starting at coupling.relaxation_fraction "
+              "times the particle relaxation time at the packed voidage, at most 0.9 x the "
+              "fluid's clear-fluid explicit limit (convection at the top inlet velocity, viscous "
+              "diffusion), then at every fluid step at most 0.8 x the dt where the last step's "
+              "explicit number reaches 1 and at most the smallest particle relaxation time"),
       number("coupling.relaxation_fraction", "-", 0.2, 0, 1,
              "dt_cfd as a fraction of the particle relaxation time (automatic interval)", false,
              true),
