@@ -392,6 +392,18 @@ void CoupledRun::set_inlet(const coupling::InletSchedule& inlet) {
   inlet_.emplace(inlet);
 }
 
+void CoupledRun::particles_replaced() {
+  auto& p = dem_->particles();
+  weights_->update(p.x, p.y, p.radius);
+  weights_->voidage(p.radius, eps_floor_, eps_ceiling_, eps_);
+  eps_old_ = eps_;
+  fluid_steps_dt_ = 0;
+  if (fluid_) {
+    fluid_->initialise_hydrostatic(eps_, inlet_->at(t_));
+    refresh_cell_fields();
+  }
+}
+
 double CoupledRun::bed_height() const {
   // Row solid fractions on rows a quarter diameter high, from the particles themselves (exact
   // sphere-slab volumes): independent of the fluid grid. On the fluid's cells the measure locks

@@ -481,7 +481,14 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
     std::ifstream(ck_json) >> ck;
     offset = ck.at("t").get<double>();
     shift_schedule(s, offset);
-    s.set("coupling.interval=" + std::to_string(ck.at("coupling_interval").get<int>()));
+    // A fixed interval is kept; an automatic one stays automatic (it adapts to the state).
+    if (s.integer("coupling.interval") > 0)
+      s.set("coupling.interval=" + std::to_string(ck.at("coupling_interval").get<int>()));
+    // An event already happened (a rain-down's drop): its inlet from the start of the resume.
+    if (ck.contains("inlet_after_event")) {
+      s.set("inlet.times=0");
+      s.set("inlet.velocities=" + str(ck.at("inlet_after_event").get<double>()));
+    }
     s.set("packing.max_time=1e-4");  // the particles come from the checkpoint
   }
   const auto t0 = Clock::now();
@@ -491,6 +498,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   const bool periodic = s.flag("box.periodic_x");
   if (resume) {
     run.dem().load_checkpoint(ck_bin.string());
+    run.particles_replaced();  // voidage and fluid from the loaded particles, not the lattice
     d.eps0 = ck.at("eps0").get<double>();
     // The fluid restarts from hydrostatic: relax it for 3 fluid steps with the particles held
     // (scene_ is the run's own copy; particles.frozen is read at every interval).
@@ -502,11 +510,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
     // Earlier rows and fields from the files, up to the checkpoint time.
     read_files(csv_path, fields_path, ck.at("t").get<double>(), d);
     read_plug(fs::path(dir) / "plug.csv", ck.at("t").get<double>(), d);
-    if (ck.contains("inlet_after_event")) {
-      d.inlet_after_event = ck.at("inlet_after_event").get<double>();
-      run.set_inlet(coupling::InletSchedule({0.0}, {d.inlet_after_event},
-                                            coupling::InletSchedule::Profile::step));
-    }
+    if (ck.contains("inlet_after_event")) d.inlet_after_event = ck.at("inlet_after_event").get<double>();
   } else {
     d.eps0 = run.packing().eps0;
   }

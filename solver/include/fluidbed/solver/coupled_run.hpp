@@ -92,6 +92,10 @@ class CoupledRun {
   /// the clock carry on (a rain-down drops the velocity chosen from the packed plug). A fixed
   /// coupling.interval beyond the fluid's explicit limit at the new top velocity is refused.
   void set_inlet(const coupling::InletSchedule& inlet);
+  /// After the particles were replaced (dem().load_checkpoint): the voidage, its previous value
+  /// and the fluid (uniform flow of the inlet, hydrostatic pressure) from the new positions, so
+  /// the next fluid step sees no voidage jump from the old particles to the new.
+  void particles_replaced();
 
   const scene::Scene& scene() const { return scene_; }
   const theory::Material& material() const { return material_; }
