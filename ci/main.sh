@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: set-up (packages, configure, build), then the quick validation campaign and its
 # report, all in OUT (default out/main):
-#   OUT/results.json, OUT/cases/   the quick DEM-CFD suite scored against the PBM (~2 min)
+#   OUT/results.json, OUT/cases/   the quick DEM-CFD suite scored against the PBM (~4.5 min)
 #   OUT/theory/                    the PBM of each scene on its closure (written by verify)
 #   OUT/theory-<preset>-<closure>.json   the PBM for every registered closure
 #   OUT/extremes/                  the stability-at-the-extremes matrix (~0.5 min)
