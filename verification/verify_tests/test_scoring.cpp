@@ -135,18 +135,6 @@ TEST_CASE("a rising bubble is classified bubbling and a uniform noisy field homo
   CHECK(a.bubbles[0].y == Approx(4.0 * 2.5e-4));
 }
 
-TEST_CASE("plug_lower_edge interpolates the edge of a plug at the top", "[scoring]") {
-  // 20 rows of 1 mm; rows 15..19 packed (phi 0.55), row 14 half, below dilute.
-  std::vector<double> phi(20, 0.1);
-  for (int j = 15; j < 20; ++j) phi[std::size_t(j)] = 0.55;
-  phi[14] = 0.1;
-  const auto e = plug_lower_edge(phi, 1e-3, 0.325);  // threshold halfway: edge between centres
-  REQUIRE(e);
-  CHECK(*e == Approx(15.0e-3));
-  phi[19] = 0.2;
-  CHECK_FALSE(plug_lower_edge(phi, 1e-3, 0.325));
-}
-
 TEST_CASE("rain_down_interface recovers the interface speed and the u_D intercept", "[scoring]") {
   // Plugs of 3 mm eroded from below at s(U) = 34.6 mm/s - 0.8 (U - u_mf), with edge noise.
   std::mt19937_64 rng(11);

@@ -269,19 +269,6 @@ RegimeResult classify_regime(std::span<const VoidageField> snaps, const BubbleOp
 
 // ---------------------------------------------------------------------------- rain-down
 
-std::optional<double> plug_lower_edge(std::span<const double> phi, double dy, double threshold) {
-  const int ny = static_cast<int>(phi.size());
-  if (ny == 0 || !(phi[idx(ny - 1)] >= threshold)) return std::nullopt;
-  int j = ny - 1;
-  while (j > 0 && phi[idx(j - 1)] >= threshold) --j;
-  // Rows j..ny-1 form the plug. Row j's centre is above the threshold, row j-1's below:
-  // interpolate between the two row centres; with no row below, the edge is the box bottom.
-  if (j == 0) return 0.0;
-  const double a = phi[idx(j - 1)], b = phi[idx(j)];
-  const double frac = (b - threshold) / (b - a);  // from centre j down towards centre j-1
-  return (j + 0.5 - frac) * dy;
-}
-
 std::vector<char> plug_members(std::span<const double> x, std::span<const double> y,
                                std::span<const double> R, double width, bool periodic_x,
                                double top, double gap) {

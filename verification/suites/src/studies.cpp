@@ -159,6 +159,7 @@ std::vector<CaseSpec> trade_cases() {
     c.sets = cat({short_fall, {"particles.count=945", "dem.box_width=2.1e-3",
                                "dem.box_height=0.006", "fluid.nx=10", "fluid.ny=20"}});
     c.doc = "trade: 2D walled alumina rain-down at 1.5 u_mf";
+    c.fit_group = "";  // one velocity under different knobs: no fit
     const double E0 = 1e8, dt0 = 5e-7;
     add_group(v, c, "rain-down-1.5", {{"interface-speed-paper", "rain-down-1.5-speed"}},
               {"voidage_method", "fluid_dim"},

@@ -936,9 +936,8 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
                            s.number("material.rho_f"), s.number("material.mu")};
   const std::string closure = s.text("fluid.closure");
   const double interval = spec.kind == Kind::column ? spec.sample_interval : spec.snapshot_interval;
-  const double fields_from = spec.kind == Kind::regime ? spec.snapshot_from
-                             : spec.kind == Kind::rain_down ? spec.t_drop - 5 * interval
-                                                            : 1e300;
+  // Voidage fields for the regime's bubbles; the rain-down measures the particles (plug.csv).
+  const double fields_from = spec.kind == Kind::regime ? spec.snapshot_from : 1e300;
   const Driven d = drive(spec, dir, o, interval, fields_from,
                          spec.kind == Kind::rain_down ? rain_down_hooks(spec, closure, m)
                                                       : DriveHooks{});
@@ -997,7 +996,6 @@ void rain_down_fit_records(const std::string& group, const std::vector<json>& ca
   for (const auto& c : cases) {
     const auto& e = c.at("extra");
     if (!e.contains("fit_group") || e.at("fit_group") != group) continue;
-    if (c.at("case").get<std::string>().rfind("trade-", 0) == 0) continue;
     if (first_run.is_null()) first_run = c.at("run");
     wall += c.at("run").at("wall_s").get<double>();
     const double excess = e.at("U").get<double>() - e.at("u_mf_plug").get<double>();
@@ -1082,10 +1080,9 @@ std::vector<json> aggregate_records(const std::vector<json>& cases) {
   std::vector<std::string> groups;
   for (const auto& c : cases) {
     const auto& e = c.at("extra");
-    if (!e.contains("speed_paper") || !e.contains("fit_group")) continue;
-    // The trade study's rain-down runs are one velocity under different knobs, not a fit.
-    if (c.at("case").get<std::string>().rfind("trade-", 0) == 0) continue;
+    if (!e.contains("fit_group")) continue;
     const auto g = e.at("fit_group").get<std::string>();
+    if (g.empty()) continue;  // a rain-down that is no fit's point (the trade study's)
     if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
   }
   for (const auto& group : groups) rain_down_fit_records(group, cases, out);

@@ -9,7 +9,6 @@
 //   steady_stats           mean voidage, spatial and temporal spread over a time window
 //   find_bubbles           connected high-voidage regions of one voidage field
 //   classify_regime        bubbles tracked over snapshots: homogeneous or bubbling
-//   plug_lower_edge        lower edge of a plug packed against the top grid, from row fractions
 //   plug_members           the particles connected to the top grid (rain-down plug)
 //   plug_state             the plug's interior solid fraction and equivalent thickness
 //   rain_down_interface    the interface speed two ways (paper's and tracked)
@@ -146,13 +145,6 @@ RegimeResult classify_regime(std::span<const VoidageField> snapshots,
 
 /// Row solid fraction phi_j = 1 - mean_i eps(i, j) of a field.
 std::vector<double> row_solid_fraction(const VoidageField& field);
-
-/// Lower edge of the plug held against the top grid [m]: scanning down from the top row, the
-/// plug is the contiguous run of rows with phi >= threshold; the edge is interpolated where phi
-/// crosses the threshold below that run. Empty when the top row itself is below threshold (no
-/// plug). Rows are dy high, row j spans [j dy, (j + 1) dy].
-std::optional<double> plug_lower_edge(std::span<const double> phi_rows, double dy,
-                                      double threshold);
 
 /// The particles of a plug held against the top grid at y = top (rain-down): those connected
 /// to the grid through chains of near-contacts, a pair being near when its centre distance is

@@ -88,7 +88,7 @@ struct CaseSpec {
   /// the packed plug's interior at t_drop (the velocity is chosen by the run, not fixed).
   double U_over_umf = 0;
   /// Rain-down: the cases of one fit of speed against U - u_mf (aggregate_records); the fit's
-  /// records are named `<fit_group>-fit/...`.
+  /// records are named `<fit_group>-fit/...`; empty: in no fit.
   std::string fit_group = "rain-down";
   std::vector<Expectation> expected;  ///< records not listed are expected to pass
   std::optional<TradeInfo> trade;      ///< suite "trade" only: records are informational
