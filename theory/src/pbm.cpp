@@ -66,6 +66,28 @@ ParticleBed::ParticleBed(const Material& m, std::string_view closure, double eps
   u_t_ = U_eq(1.0);
 }
 
+double ParticleBed::packed_drop_over_weight(double U) const {
+  require_in_range("U", U, 0.0, 1e6, "(superficial velocity of the packed branch) [m/s]");
+  const Material& m = material();
+  return m.stokes_drag_scale() * U * drag_.F(eps0_, m.reynolds(U)) / (eps0_ * m.buoyant_weight());
+}
+
+double ParticleBed::packed_velocity_at(double ratio) const {
+  require_in_range("ratio", ratio, 0.0, 1e6, "(dp over bed weight on the packed branch)",
+                   Bounds::open_closed);
+  auto G = [&](double U) { return packed_drop_over_weight(U) - ratio; };
+  // dp/W grows at least linearly in U (F >= its creeping-flow value): u_mf * ratio brackets
+  // from below when ratio >= 1, and the bracket is widened by doubling.
+  double lo = 0.0, hi = u_mf() * std::max(ratio, 1.0);
+  for (int i = 0; G(hi) <= 0.0; ++i) {
+    if (i == max_bracket_doublings)
+      throw std::runtime_error("packed_velocity_at: no bracket for dp/W = " + num(ratio));
+    lo = hi;
+    hi *= 2.0;
+  }
+  return brent_root(G, lo, hi, "packed_velocity_at", tight);
+}
+
 double ParticleBed::U_eq(double eps) const {
   require_in_range("eps", eps, eps_floor, 1.0, "(voidage for U_eq)", Bounds::closed_closed);
   const Material& m = material();

@@ -100,6 +100,49 @@ TEST_CASE("wave and shock speeds", "[pbm]") {
   CHECK(bed.kinematic_shock_speed(eps, eps, U) == Approx(bed.u_K(eps)).epsilon(1e-12));
 }
 
+TEST_CASE("fluidization curve: the packed branch", "[pbm]") {
+  // Reference: Ergun's fixed-bed equation (S. Ergun, Chem. Eng. Prog. 48 (1952) 89-94),
+  // dp/L = 150 mu (1-eps)^2 U/(eps^3 d^2) + 1.75 rho_f (1-eps) U^2/(eps^3 d), over the bed's
+  // buoyant weight per volume (1 - eps) (rho_p - rho_f) g: the ergun closure must give it to
+  // round-off. Both paper systems, Stokes (0.1 u_mf) to inertial (10 u_mf) velocities.
+  constexpr double g = 9.81;
+  for (const Material& m : {alumina, glass}) {
+    const double eps0 = 0.43;
+    const ParticleBed bed(m, "ergun", eps0);
+    for (double f : {0.1, 0.5, 1.0, 3.0, 10.0}) {
+      const double U = f * bed.u_mf();
+      const double dp_per_L = 150.0 * m.mu * (1 - eps0) * (1 - eps0) * U / (std::pow(eps0, 3) * m.d * m.d) +
+                              1.75 * m.rho_f * (1 - eps0) * U * U / (std::pow(eps0, 3) * m.d);
+      const double W_per_L = (1 - eps0) * (m.rho_p - m.rho_f) * g;
+      INFO("d = " << m.d << ", U/u_mf = " << f);
+      CHECK(bed.packed_drop_over_weight(U) == Approx(dp_per_L / W_per_L).epsilon(1e-12));
+    }
+  }
+  // Every closure: the packed line reaches the bed weight at u_mf = U_eq(eps0) (1e-12), and
+  // packed_velocity_at inverts it (1e-10, Brent's tolerance).
+  for (const char* closure : {"difelice", "richardson-zaki", "wen-yu", "ergun", "gidaspow",
+                              "beetstra", "rong"}) {
+    const ParticleBed bed(alumina, closure, 0.45);
+    INFO(closure);
+    CHECK(bed.packed_drop_over_weight(bed.u_mf()) == Approx(1.0).epsilon(1e-12));
+    CHECK(bed.packed_drop_over_weight(0.0) == 0.0);
+    for (double ratio : {0.2, 0.7, 1.0, 1.3})
+      CHECK(bed.packed_velocity_at(ratio) == Approx([&] {
+              // bisection to 1e-14 as the independent inverse
+              double lo = 0, hi = 10 * bed.u_mf();
+              for (int i = 0; i < 200; ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (bed.packed_drop_over_weight(mid) < ratio ? lo : hi) = mid;
+              }
+              return 0.5 * (lo + hi);
+            }()).epsilon(1e-10));
+  }
+  CHECK_THROWS_WITH(ParticleBed(alumina, "difelice", 0.45).packed_drop_over_weight(-1e-3),
+                    Catch::Contains("U = -0.001") && Catch::Contains("outside the allowed range"));
+  CHECK_THROWS_WITH(ParticleBed(alumina, "difelice", 0.45).packed_velocity_at(0.0),
+                    Catch::Contains("ratio = 0") && Catch::Contains("outside the allowed range"));
+}
+
 TEST_CASE("bad input names the key - the value and the range", "[pbm][errors]") {
   CHECK_THROWS_WITH(ParticleBed(alumina, "difelice", 1.2),
                     Catch::Contains("eps0") && Catch::Contains("1.2") && Catch::Contains("1)"));

@@ -251,10 +251,7 @@ int run_suite(const VerifyOptions& o) {
       continue;
     const fs::path cj = out / "cases" / c.name / "case.json";
     if (!fs::exists(cj)) {
-      const std::string scenario = c.kind == v::Kind::column    ? "step-change"
-                                   : c.kind == v::Kind::regime ? "regime"
-                                   : c.kind == v::Kind::extreme ? "extremes"
-                                                               : "rain-down";
+      const std::string scenario = v::scenario_name(c.kind);
       records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
                          {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
                          {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},

@@ -13,7 +13,7 @@ import sys
 REQUIRED = ["name", "scenario", "quantity", "measured", "theory", "paper", "error", "tolerance",
             "tolerance_reason", "pass", "expected", "wall_s", "run"]
 RUN_KEYS = ["scene", "commit", "dt", "coupling_interval", "voidage_method", "closure", "wall_s"]
-SCENARIOS = {"step-change", "steady-expansion", "regime", "rain-down"}
+SCENARIOS = {"step-change", "steady-expansion", "regime", "rain-down", "fluidization-curve"}
 
 
 def main():

@@ -250,3 +250,56 @@ TEST_CASE("score_below is a one-sided bound", "[scoring]") {
   CHECK(score_below(0.2, 0.0).error == Approx(0.2));
   CHECK_FALSE(score_below(std::nan(""), 0.0).pass);
 }
+
+TEST_CASE("fluidization curve: levels and the lab's reading", "[scoring][curve]") {
+  // Synthetic staircase, 11 samples per level (t step 0.1 s): up 1, 2, 3, 4 (packed,
+  // dp = 1.05 W U / u_mf with u_mf = 5), 6, 7 (fluidized, dp = W), down 6, 4, 2 (the down
+  // branch re-packs looser: dp = 0.9 W U / u_mf). Reference: by construction, the reading
+  // gives the scale 1.05 (0.9), the plateau W and u_mf = 5 / 1.05 (5 / 0.9) to round-off.
+  const double W = 300.0, u_mf = 5.0;
+  const std::vector<double> up_U{1, 2, 3, 4, 6, 7}, down_U{6, 4, 2};
+  std::vector<double> t, U, dp, eps;
+  double time = 0;
+  auto level = [&](double u, double value, double ramp) {
+    for (int k = 0; k <= 10; ++k) {
+      t.push_back(time);
+      U.push_back(u);
+      dp.push_back(value + ramp * k);
+      eps.push_back(0.4 + 0.001 * u);
+      time += 0.1;
+    }
+  };
+  for (double u : up_U) level(u, u < u_mf ? 1.05 * W * u / u_mf : W, 0.0);
+  for (double u : down_U) level(u, u < u_mf ? 0.9 * W * u / u_mf : W, 0.0);
+  const auto levels = curve_levels(t, U, dp, eps, 0.5);
+  REQUIRE(levels.size() == 9);
+  CHECK(levels[5].up);          // the top level closes the rising branch
+  CHECK_FALSE(levels[6].up);
+  CHECK(levels[2].samples == 6);  // last half of 11 samples spaced 0.1 s: t_end - 0.5 s
+  CHECK(levels[2].dp == Approx(1.05 * W * 3 / u_mf).epsilon(1e-14));
+  CHECK(levels[2].eps_bed == Approx(0.403).epsilon(1e-14));
+  CHECK(levels[2].drift == Approx(0.0).margin(1e-14));
+  auto shape = [&](double u) { return u / u_mf; };
+  auto inverse = [&](double r) { return r * u_mf; };
+  const auto rise = read_curve(levels, true, W, 4.5, 5.5, shape, inverse);
+  CHECK(rise.packed_points == 4);
+  CHECK(rise.plateau_points == 2);
+  CHECK(rise.scale == Approx(1.05).epsilon(1e-14));
+  CHECK(rise.packed_r2 == Approx(1.0).epsilon(1e-12));
+  CHECK(rise.plateau == Approx(W).epsilon(1e-14));
+  CHECK(rise.u_mf == Approx(u_mf / 1.05).epsilon(1e-14));
+  const auto fall = read_curve(levels, false, W, 4.5, 5.5, shape, inverse);
+  CHECK(fall.packed_points == 2);
+  CHECK(fall.plateau_points == 1);
+  CHECK(fall.u_mf == Approx(u_mf / 0.9).epsilon(1e-14));
+  // A level still moving when read: dp rising by 1 Pa per sample over the window of 6
+  // samples: (mean of the last 3 - mean of the first 3) / mean = 3 / (100 + 2.5).
+  std::vector<double> t2{0, 1, 2, 3, 4, 5}, U2(6, 1.0), dp2{100, 101, 102, 103, 104, 105},
+      e2(6, 0.4);
+  const auto moving = curve_levels(t2, U2, dp2, e2, 1.0);
+  REQUIRE(moving.size() == 1);
+  CHECK(moving[0].drift == Approx(3.0 / 102.5).epsilon(1e-14));
+  // No packed or no fluidized level: u_mf is not read (0), never extrapolated.
+  CHECK(read_curve(levels, true, W, 0.5, 5.5, shape, inverse).u_mf == 0.0);
+  CHECK(read_curve(levels, true, W, 4.5, 100, shape, inverse).u_mf == 0.0);
+}

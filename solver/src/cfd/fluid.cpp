@@ -665,4 +665,11 @@ double FluidSolver::row_mean_pressure(int j) const {
 
 double FluidSolver::pressure_drop() const { return row_mean_pressure(0) - row_mean_pressure(grid_.ny - 1); }
 
+double FluidSolver::inlet_pressure() const {
+  const double p0 = row_mean_pressure(0);
+  // Gradient over the bottom row: to the next row's centre (dy), or to the outlet face (dy/2).
+  const double gradient_step = grid_.ny > 1 ? p0 - row_mean_pressure(1) : 2.0 * p0;
+  return p0 + half * gradient_step;
+}
+
 }  // namespace fluidbed::cfd

@@ -478,8 +478,7 @@ Sample CoupledRun::sample() const {
   s.eps_std = n > 1 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 0.0;
   if (fluid_) {
     const double dy = cells_.dy();
-    s.pressure_drop = fluid_->pressure_drop() -
-                      material_.rho_f * theory::g * (cells_.ny - 1) * dy;
+    s.pressure_drop = fluid_->inlet_pressure() - material_.rho_f * theory::g * cells_.ny * dy;
     s.mass_balance = last_fluid_.mass_balance_relative;
     s.momentum_balance = last_momentum_balance_;
     s.drag_on_particles_y = last_drag_y_;

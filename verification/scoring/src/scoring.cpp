@@ -394,6 +394,96 @@ RainDownMeasure rain_down_interface(std::span<const double> t,
   return m;
 }
 
+// --------------------------------------------------------------- fluidization curve
+
+std::vector<CurveLevel> curve_levels(std::span<const double> t, std::span<const double> U_in,
+                                     std::span<const double> dp, std::span<const double> eps_bed,
+                                     double window_fraction) {
+  constexpr double same_level = 1e-9;  // relative change of U_in that starts a new level
+  std::vector<CurveLevel> levels;
+  const std::size_t n = std::min({t.size(), U_in.size(), dp.size(), eps_bed.size()});
+  std::size_t begin = 0;
+  double U_top = 0;
+  for (std::size_t i = 0; i < n; ++i) U_top = std::max(U_top, U_in[i]);
+  bool rising = true;
+  for (std::size_t i = 1; i <= n; ++i) {
+    if (i < n && std::abs(U_in[i] - U_in[begin]) <= same_level * std::max(std::abs(U_in[begin]), 1e-300))
+      continue;
+    // Samples [begin, i) hold U_in[begin]; the window is its last window_fraction.
+    CurveLevel L;
+    L.U = U_in[begin];
+    L.t_begin = t[begin];
+    L.t_end = t[i - 1];
+    L.up = rising;
+    if (L.U >= U_top) rising = false;
+    const double t_from = L.t_end - window_fraction * (L.t_end - L.t_begin);
+    std::vector<double> w;
+    double eps_sum = 0;
+    for (std::size_t k = begin; k < i; ++k)
+      if (t[k] >= t_from - 1e-12) {
+        w.push_back(dp[k]);
+        eps_sum += eps_bed[k];
+      }
+    L.samples = static_cast<int>(w.size());
+    if (!w.empty()) {
+      double sum = 0;
+      for (double v : w) sum += v;
+      L.dp = sum / w.size();
+      L.eps_bed = eps_sum / w.size();
+      const std::size_t h = w.size() / 2;
+      if (h >= 1) {
+        double a = 0, b = 0;
+        for (std::size_t k = 0; k < h; ++k) a += w[k];
+        for (std::size_t k = w.size() - h; k < w.size(); ++k) b += w[k];
+        L.drift = L.dp != 0 ? (b - a) / h / L.dp : 0.0;
+      }
+    }
+    levels.push_back(L);
+    begin = i;
+  }
+  return levels;
+}
+
+CurveReading read_curve(std::span<const CurveLevel> levels, bool up, double W, double packed_max,
+                        double fluidized_min, const std::function<double(double)>& shape,
+                        const std::function<double(double)>& inverse) {
+  CurveReading r;
+  double sxy = 0, sxx = 0, plateau_sum = 0;
+  std::vector<double> xs, ys, plateau_dp;
+  for (const auto& L : levels) {
+    if (L.up != up || L.samples == 0) continue;
+    if (L.U > 0 && L.U <= packed_max) {
+      const double x = W * shape(L.U);
+      sxy += x * L.dp;
+      sxx += x * x;
+      xs.push_back(x);
+      ys.push_back(L.dp);
+    } else if (L.U >= fluidized_min) {
+      plateau_sum += L.dp;
+      plateau_dp.push_back(L.dp);
+    }
+  }
+  r.packed_points = static_cast<int>(xs.size());
+  r.plateau_points = static_cast<int>(plateau_dp.size());
+  if (sxx > 0) {
+    r.scale = sxy / sxx;
+    double mean = 0;
+    for (double y : ys) mean += y / ys.size();
+    double ss_res = 0, ss_tot = 0;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      ss_res += (ys[k] - r.scale * xs[k]) * (ys[k] - r.scale * xs[k]);
+      ss_tot += (ys[k] - mean) * (ys[k] - mean);
+    }
+    r.packed_r2 = ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
+  }
+  if (!plateau_dp.empty()) {
+    r.plateau = plateau_sum / plateau_dp.size();
+    for (double v : plateau_dp) r.plateau_spread = std::max(r.plateau_spread, std::abs(v - r.plateau));
+  }
+  if (r.scale > 0 && r.plateau > 0 && W > 0) r.u_mf = inverse(r.plateau / (r.scale * W));
+  return r;
+}
+
 // ---------------------------------------------------------------------------- scores
 
 Score score_relative(double measured, double theory, double tolerance) {

@@ -84,6 +84,12 @@ scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
         s.set("inlet.velocities=" + str(spec.u1));
       }
       break;
+    case Kind::fluidization_curve:
+      // The levels are fractions of u_mf of the packed bed: the run sets them after packing
+      // (DriveHooks::inlet_from_bed); the bed packs with the inlet closed.
+      s.set("inlet.times=0");
+      s.set("inlet.velocities=0");
+      break;
     case Kind::regime:
     case Kind::rain_down:
     case Kind::extreme:
@@ -171,6 +177,68 @@ CaseSpec rain_down_case(double U_over_umf) {
   return c;
 }
 
+// The fluidization curve (Kind::fluidization_curve): the inlet rises in levels from 0.2 to
+// 1.3 u_mf of the packed bed and falls back to 0.2 u_mf, each level held `hold` seconds and
+// read over its last half. Levels, not a continuous ramp: a free packed bed lags a rising
+// inlet by its consolidation time (the bed expands as the drag unloads its contacts and
+// draws fluid in, Terzaghi's consolidation; README: the fluidization curve), so a ramp reads
+// the packed line low by (consolidation time / time since the start); a held level settles
+// to the fixed bed's pressure drop. The falling branch starts at the top level: from 1.3 u_mf
+// the bed re-packs within a level. coupling.relaxation_fraction = 0.1: at the default 0.2 the
+// drag held over a fluid step keeps the packed glass bed's contacts vibrating (v_rms 3e-5 m/s
+// after 1.5 s) and reads its pressure drop 1.0 % low; at 0.12 tau_p it comes to rest.
+CaseSpec fluidization_curve_case() {
+  CaseSpec c;
+  c.kind = Kind::fluidization_curve;
+  c.curve_up = {0.2, 0.4, 0.6, 0.8, 1.15, 1.3};
+  c.curve_down = {1.15, 0.6, 0.4, 0.2};
+  c.packed_max = 0.8;
+  c.fluidized_min = 1.1;
+  c.window_fraction = 0.5;
+  return c;
+}
+
+// Glass in water: the periodic 1D column of glass_column_case.
+CaseSpec glass_curve_case() {
+  CaseSpec c = fluidization_curve_case();
+  const CaseSpec col = glass_column_case();
+  c.name = "curve-glass";
+  c.scene = col.scene;
+  c.sets = cat({col.sets, {"coupling.relaxation_fraction=0.1"}});
+  c.doc = "1D glass-water column: fluidization curve up and down, u_mf, plateau (PBM)";
+  c.hold = 0.5;
+  c.hold_down = 3.0;  // from 1.3 u_mf the surface falls 0.3 mm at 0.3 mm/s, then settles
+  c.sample_interval = 0.02;
+  c.duration = c.hold * double(c.curve_up.size()) + c.hold_down * double(c.curve_down.size());
+  c.curve_reason =
+      "3 % on the packed slope and u_mf: the packed voidage is defined only to the surface "
+      "measure, about a quarter diameter over a bed 57 d high (+-0.0025 in eps), and "
+      "d ln(dp)/d eps ~ -10 on the packed line; 1 % on the plateau: a fluidized 1D column "
+      "carries its whole weight by drag, the bottom half cell included (FluidSolver::"
+      "inlet_pressure)";
+  return c;
+}
+
+// Alumina in air: the walled 2D bed of alumina_2d_case.
+CaseSpec alumina_curve_case() {
+  CaseSpec c = fluidization_curve_case();
+  const CaseSpec bed = alumina_2d_case(0.0);
+  c.name = "curve-alumina";
+  c.scene = bed.scene;
+  c.sets = cat({bed.sets, {"coupling.relaxation_fraction=0.1"}});
+  c.doc = "2D walled alumina-air bed: fluidization curve up and down, u_mf, plateau (PBM)";
+  c.hold = 0.06;
+  c.hold_down = 0.1;
+  c.sample_interval = 2e-3;
+  c.duration = c.hold * double(c.curve_up.size()) + c.hold_down * double(c.curve_down.size());
+  c.curve_reason =
+      "3 % on the packed slope and u_mf: the packed voidage is defined only to the surface "
+      "measure, about a quarter diameter over a bed 60 d high (+-0.0025 in eps), and "
+      "d ln(dp)/d eps ~ -10 on the packed line; 1 % on the plateau: the fluidized bed "
+      "carries its weight by drag; the side walls carry ~0.1 % (measured 0.05 %)";
+  return c;
+}
+
 }  // namespace detail
 
 namespace {
@@ -248,6 +316,10 @@ std::vector<CaseSpec> quick_cases() {
     c.name = "rain-down-" + str(f);
     v.push_back(c);
   }
+  // curve-glass and curve-alumina: the fluidization curve (fluidization_curve_case) of each
+  // paper system, glass in the 1D water column of glass-column, alumina in the walled 2D air
+  // bed of alumina-2d. Tolerances: README, the fluidization curve.
+  for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) v.push_back(c);
   return v;
 }
 
@@ -419,7 +491,21 @@ struct DriveHooks {
   std::function<double(const CoupledRun&, const Driven&)> event;  ///< the inlet from then on [m/s]
   bool track_plug = false;  ///< measure the plug against the top grid at every sample
   std::function<bool(const Driven&)> done;  ///< true: the run has what it needs, it stops
+  /// The inlet schedule from the packed bed's voidage eps_ref (the first sample's eps_bed),
+  /// set before the first step (a fluidization curve's levels); empty: the scene's.
+  std::function<coupling::InletSchedule(double eps_ref)> inlet_from_bed;
 };
+
+/// The part of a step schedule from absolute time t0 on, in the time of a run resumed at t0.
+coupling::InletSchedule schedule_from(const coupling::InletSchedule& in, double t0) {
+  std::vector<double> times{0.0}, vel{in.at(t0)};
+  for (std::size_t i = 0; i < in.times().size(); ++i)
+    if (in.times()[i] > t0) {
+      times.push_back(in.times()[i] - t0);
+      vel.push_back(in.velocities()[i]);
+    }
+  return coupling::InletSchedule(times, vel, coupling::InletSchedule::Profile::step);
+}
 
 void read_plug(const fs::path& path, double t_max, Driven& d) {
   std::ifstream in(path);
@@ -514,6 +600,12 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   } else {
     d.eps0 = run.packing().eps0;
   }
+  double eps_ref = std::numeric_limits<double>::quiet_NaN();
+  if (hooks.inlet_from_bed) {
+    eps_ref = resume ? ck.at("eps_ref").get<double>() : run.sample().eps_bed;
+    const auto schedule = hooks.inlet_from_bed(eps_ref);
+    run.set_inlet(resume ? schedule_from(schedule, offset + run.time()) : schedule);
+  }
   d.n_particles = static_cast<int>(run.dem().size());
   // Rewrite the files with what is kept, then append.
   std::ofstream csv(csv_path), fcsv(fields_path);
@@ -606,6 +698,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
       run.dem().save_checkpoint(ck_bin.string());
       json ckj{{"t", t}, {"eps0", d.eps0}, {"coupling_interval", run.coupling_interval()}};
       if (event_done) ckj["inlet_after_event"] = d.inlet_after_event;
+      if (std::isfinite(eps_ref)) ckj["eps_ref"] = eps_ref;
       std::ofstream(ck_json) << ckj.dump(2);
       last_ck = now;
     }
@@ -815,6 +908,112 @@ json analyse_regime(const CaseSpec& spec, const Driven& d, const theory::Particl
   return recs;
 }
 
+json analyse_curve(const CaseSpec& spec, const Driven& d, const std::string& closure,
+                   const theory::Material& m, const scene::Scene& s,
+                   const std::string& extra_reason) {
+  json recs = json::array();
+  if (d.rows.empty()) throw std::runtime_error(spec.name + ": no samples");
+  const auto t = column(d.rows, [](const Row& r) { return r.t; });
+  const auto U = column(d.rows, [](const Row& r) { return r.U_in; });
+  const auto dp = column(d.rows, [](const Row& r) { return r.dp; });
+  const auto eb = column(d.rows, [](const Row& r) { return r.eps_bed; });
+  const auto levels = curve_levels(t, U, dp, eb, spec.window_fraction);
+  // The bed's buoyant weight per area: what the fluidized bed's pressure drop carries.
+  const double area = s.number("dem.box_width") * s.number("dem.box_depth");
+  const double W = d.n_particles * m.buoyant_weight() / area;
+  // The packed bed's voidage: the packing's eps0 (the column-top surface, as every other
+  // record's u_mf(eps0)); the re-packed bed's: eps0 plus the change of the bed-height voidage
+  // (eps_bed) from the first sample to the mean over the falling packed levels (each measure
+  // places the surface its own way; a change between two packed states cancels the offset).
+  double eps_fall = 0;
+  int n_fall = 0;
+  for (const auto& L : levels)
+    if (!L.up && L.U > 0 && L.U <= spec.packed_max * theory::ParticleBed(m, closure, d.eps0).u_mf()) {
+      eps_fall += L.eps_bed;
+      ++n_fall;
+    }
+  const double eps_up = d.eps0;
+  const double eps_down = n_fall ? d.eps0 + (eps_fall / n_fall - d.rows.front().eps_bed) : eps_up;
+  const theory::ParticleBed bed_up(m, closure, eps_up), bed_down(m, closure, eps_down);
+  const double umf_up = bed_up.u_mf(), umf_down = bed_down.u_mf();
+  // Levels are packed or fluidized by their design fraction of u_mf(eps0) on both branches.
+  auto reading = [&](const theory::ParticleBed& bed, bool up) {
+    return read_curve(levels, up, W, spec.packed_max * umf_up * (1 + 1e-9),
+                      spec.fluidized_min * umf_up * (1 - 1e-9),
+                      [&](double u) { return bed.packed_drop_over_weight(u); },
+                      [&](double r) { return bed.packed_velocity_at(r); });
+  };
+  const auto rise = reading(bed_up, true), fall = reading(bed_down, false);
+  json lv = json::array();
+  double max_drift = 0;
+  for (const auto& L : levels) {
+    lv.push_back({{"U", L.U}, {"dp", L.dp}, {"eps_bed", L.eps_bed}, {"drift", L.drift},
+                  {"up", L.up}, {"t", {L.t_begin, L.t_end}}, {"samples", L.samples}});
+    max_drift = std::max(max_drift, std::abs(L.drift));
+  }
+  // The closure's line for the figure: the fixed bed at eps_up to u_mf, then the plateau.
+  json line = json::array();
+  const double U_top = levels.empty() ? 0.0 : std::max_element(levels.begin(), levels.end(),
+      [](const CurveLevel& a, const CurveLevel& b) { return a.U < b.U; })->U;
+  for (int k = 0; k <= 40; ++k) {
+    const double u = U_top * k / 40.0;
+    line.push_back({u, W * std::min(1.0, bed_up.packed_drop_over_weight(u))});
+  }
+  const json common{{"W", W}, {"eps_up", eps_up}, {"eps_down", eps_down}, {"eps0_packing", d.eps0},
+                    {"u_mf_pbm_up", umf_up}, {"u_mf_pbm_down", umf_down},
+                    {"u_mf_up", rise.u_mf}, {"u_mf_down", fall.u_mf},
+                    {"hysteresis", rise.u_mf - fall.u_mf},
+                    {"scale_up", rise.scale}, {"scale_down", fall.scale},
+                    {"packed_r2_up", rise.packed_r2}, {"packed_r2_down", fall.packed_r2},
+                    {"plateau_up", rise.plateau}, {"plateau_down", fall.plateau},
+                    {"plateau_spread_up", rise.plateau_spread},
+                    {"hold", spec.hold}, {"window_fraction", spec.window_fraction},
+                    {"packed_max", spec.packed_max}, {"fluidized_min", spec.fluidized_min}};
+  const double w = d.wall_s;
+  const std::string why = spec.curve_reason + extra_reason;
+  // The packed line's slope at 0.5 u_mf against the closure's fixed bed at eps_up.
+  const double U_ref = 0.5 * umf_up;
+  const double slope_th = W * bed_up.packed_drop_over_weight(U_ref) / U_ref;
+  json det = common;
+  det["levels"] = lv;
+  det["pbm_line"] = line;
+  det["U_ref"] = U_ref;
+  det["packed_points"] = rise.packed_points;
+  recs.push_back(make_record(spec, "fluidization-curve", "packed-slope-up", "Pa s/m",
+                             score_relative(rise.scale * slope_th, slope_th, spec.curve_slope_tolerance),
+                             std::nullopt,
+                             "the rising packed line (levels <= " + str(spec.packed_max) +
+                                 " u_mf) at 0.5 u_mf against the closure's fixed bed at the "
+                                 "packed voidage eps_up: " + why, w, det));
+  recs.push_back(make_record(spec, "fluidization-curve", "plateau-up", "Pa",
+                             score_relative(rise.plateau, W, spec.curve_plateau_tolerance),
+                             std::nullopt,
+                             "the fluidized levels (>= " + str(spec.fluidized_min) +
+                                 " u_mf) carry the bed's buoyant weight per area: " + why, w,
+                             common));
+  recs.push_back(make_record(spec, "fluidization-curve", "u-mf-up", "m/s",
+                             score_relative(rise.u_mf, umf_up, spec.curve_umf_tolerance),
+                             std::nullopt,
+                             "where the rising packed line meets the plateau, against the PBM's "
+                             "u_mf(eps_up): " + why, w, common));
+  recs.push_back(make_record(spec, "fluidization-curve", "u-mf-down", "m/s",
+                             score_relative(fall.u_mf, umf_down, spec.curve_umf_tolerance),
+                             std::nullopt,
+                             "where the falling packed line (the re-packed bed) meets the "
+                             "plateau, against the PBM's u_mf(eps_down) of that bed: " + why, w,
+                             common));
+  recs.push_back(make_record(spec, "fluidization-curve", "levels-settled", "-",
+                             score_absolute(max_drift, 0.0, spec.curve_settled_tolerance),
+                             std::nullopt,
+                             "the largest relative change of a level's pressure drop between "
+                             "the halves of its reading window, within " +
+                                 str(spec.curve_settled_tolerance) +
+                                 ": a level still moving would read otherwise after a longer "
+                                 "hold (the ramp is slow enough when every level has settled)",
+                             w, common));
+  return recs;
+}
+
 // Rain-down band per velocity: the speed is not predicted at U > u_mf (only its limit u_D as
 // U -> u_mf is theory, Eq. 8), but it must be a dynamic-shock speed of the order of u_D and
 // fall as U rises; (0.25, 1.2) u_D brackets the paper's Fig. 5 points (about 0.6-1.1 u_D).
@@ -916,7 +1115,35 @@ DriveHooks rain_down_hooks(const CaseSpec& spec, const std::string& closure,
   return h;
 }
 
+DriveHooks curve_hooks(const CaseSpec& spec, const std::string& closure, const theory::Material& m) {
+  DriveHooks h;
+  h.inlet_from_bed = [&spec, closure, m](double eps_ref) {
+    const double u_mf = theory::ParticleBed(m, closure, eps_ref).u_mf();
+    std::vector<double> times, vel;
+    double t = 0;
+    for (const auto* branch : {&spec.curve_up, &spec.curve_down})
+      for (double f : *branch) {
+        times.push_back(t);
+        vel.push_back(f * u_mf);
+        t += branch == &spec.curve_up ? spec.hold : spec.hold_down;
+      }
+    return coupling::InletSchedule(times, vel, coupling::InletSchedule::Profile::step);
+  };
+  return h;
+}
+
 }  // namespace
+
+const char* scenario_name(Kind kind) {
+  switch (kind) {
+    case Kind::column: return "step-change";
+    case Kind::regime: return "regime";
+    case Kind::rain_down: return "rain-down";
+    case Kind::extreme: return "extremes";
+    case Kind::fluidization_curve: return "fluidization-curve";
+  }
+  return "unknown";
+}
 
 std::vector<CaseSpec> suite_cases(const std::string& suite) {
   if (suite == "quick") return quick_cases();
@@ -935,12 +1162,14 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
   const theory::Material m{s.number("material.d"), s.number("material.rho_p"),
                            s.number("material.rho_f"), s.number("material.mu")};
   const std::string closure = s.text("fluid.closure");
-  const double interval = spec.kind == Kind::column ? spec.sample_interval : spec.snapshot_interval;
+  const double interval = spec.kind == Kind::column || spec.kind == Kind::fluidization_curve
+                              ? spec.sample_interval : spec.snapshot_interval;
   // Voidage fields for the regime's bubbles; the rain-down measures the particles (plug.csv).
   const double fields_from = spec.kind == Kind::regime ? spec.snapshot_from : 1e300;
-  const Driven d = drive(spec, dir, o, interval, fields_from,
-                         spec.kind == Kind::rain_down ? rain_down_hooks(spec, closure, m)
-                                                      : DriveHooks{});
+  DriveHooks hooks;
+  if (spec.kind == Kind::rain_down) hooks = rain_down_hooks(spec, closure, m);
+  if (spec.kind == Kind::fluidization_curve) hooks = curve_hooks(spec, closure, m);
+  const Driven d = drive(spec, dir, o, interval, fields_from, hooks);
   const theory::ParticleBed bed(m, closure, d.eps0);
   const std::string extra_reason = spec.scene == "water-glass" && s.number("particles.E") < 1e8
                                        ? water_contacts : "";
@@ -955,6 +1184,7 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
       out["extra"] = extra;
       break;
     }
+    case Kind::fluidization_curve: recs = analyse_curve(spec, d, closure, m, s, extra_reason); break;
     case Kind::extreme: break;  // run_extreme_case above
   }
   for (auto& r : recs) r["run"] = d.run_info;

@@ -42,7 +42,9 @@ struct Sample {
   double bed_height = 0;      ///< surface height from the voidage profile [m] (see bed_height())
   double eps_bed = 0;         ///< 1 - V_solid / (W D H): mean voidage below the surface [-]
   double eps_std = 0;         ///< standard deviation of the cell voidage below the surface [-]
-  double pressure_drop = 0;   ///< bottom-row minus top-row pressure, hydrostatic removed [Pa]
+  /// Inlet face minus outlet face (p = 0), hydrostatic rho_f g (box height) removed: the drop
+  /// across the whole bed, its bottom half cell included (FluidSolver::inlet_pressure) [Pa]
+  double pressure_drop = 0;
   double bed_weight_per_area = 0;  ///< N (rho_p - rho_f) g V_p / (W D) [Pa]
   double kinetic_energy = 0;  ///< particles, translational + rotational [J]
   double mass_balance = 0;    ///< fluid-mass residual of the last fluid step, relative [-]

@@ -59,6 +59,17 @@ class ParticleBed {
   /// `scan_points` intervals, then Brent to 1e-12).
   BubblingPoint minimum_bubbling(int scan_points = 4000) const;
 
+  /// The fluidization curve's packed branch: the pressure drop across the fixed bed at eps0
+  /// (particles at rest) over the bed's buoyant weight per area, at superficial velocity U,
+  ///   dp / W = f_d(eps0, U) / (eps0 (rho_p - rho_f) g V_p),
+  /// from the fluid balance eps dp/L = n f_d (n = (1 - eps0)/V_p) and W/L = (1 - eps0)
+  /// (rho_p - rho_f) g (spec README item 3). It is 1 at U = u_mf; above u_mf a free bed
+  /// fluidizes and dp/W stays 1 (the plateau). With the Ergun closure it is Ergun's equation
+  /// over W/L. U >= 0 [m/s].
+  double packed_drop_over_weight(double U) const;
+  /// The inverse on the packed branch: U where packed_drop_over_weight(U) = ratio (> 0) [m/s].
+  double packed_velocity_at(double ratio) const;
+
   /// Kinematic shock speed between a lower state eps_below and an upper state eps_above,
   /// both carried by superficial velocity U (particles at v = U - U_eq(eps)):
   /// s = [phi v] / [phi], phi = 1 - eps.

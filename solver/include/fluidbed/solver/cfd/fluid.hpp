@@ -206,6 +206,11 @@ class FluidSolver {
   double row_mean_pressure(int j) const;
   /// Mean pressure of the bottom cell row minus that of the top cell row [Pa].
   double pressure_drop() const;
+  /// Pressure at the inlet face [Pa]: the bottom row's mean extrapolated linearly over the half
+  /// cell below its centre (from the row above, or from the outlet's p = 0 when ny = 1). The
+  /// outlet face holds p = 0, so this is the drop across the whole column, as a manometer at
+  /// the distributor reads it.
+  double inlet_pressure() const;
 
  private:
   struct Stability {

@@ -14,6 +14,7 @@
 //   rain_down_interface    the interface speed two ways (paper's and tracked)
 //   score_relative / score_absolute   a measured value against theory with a tolerance
 //   score_below            a measured value against a one-sided bound
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -187,6 +188,46 @@ struct RainDownMeasure {
 RainDownMeasure rain_down_interface(std::span<const double> t,
                                     std::span<const std::optional<double>> edge, double t_drop,
                                     double top, double lo = 0.1, double hi = 0.9);
+
+// --------------------------------------------------------------- fluidization curve
+
+/// One level of a staircase ramp of the inlet (a fluidization curve): the samples where the
+/// inlet held one velocity, averaged over the last part of the hold.
+struct CurveLevel {
+  double U = 0;              ///< superficial inlet velocity of the level [m/s]
+  double t_begin = 0, t_end = 0;  ///< first and last sample of the level [s]
+  double dp = 0;             ///< mean pressure drop over the window [Pa]
+  double eps_bed = 0;        ///< mean bed voidage over the window [-]
+  /// (mean dp over the window's second half - over its first half) / mean dp: how far the
+  /// level still moves when it is read; a settled level is ~0 [-]
+  double drift = 0;
+  int samples = 0;           ///< samples in the window
+  bool up = true;            ///< on the rising branch (before the top level, the top included)
+};
+/// Groups a time series into levels of constant U_in (a change of more than 1e-9 relative
+/// starts a level) and averages the last `window_fraction` of each; the rising branch runs up
+/// to the first level of the largest U.
+std::vector<CurveLevel> curve_levels(std::span<const double> t, std::span<const double> U_in,
+                                     std::span<const double> dp, std::span<const double> eps_bed,
+                                     double window_fraction);
+
+/// A branch of a fluidization curve read as a laboratory reads it: the packed line through
+/// the levels at U <= packed_max, the plateau over the levels at U >= fluidized_min, and u_mf
+/// where the two meet. The packed line has the closure's shape `shape(U)` (the fixed bed's
+/// dp/W, ParticleBed::packed_drop_over_weight) times a fitted scale s (least squares);
+/// `inverse(r)` is the U where shape(U) = r, so u_mf = inverse(plateau / (s W)).
+struct CurveReading {
+  double scale = 0;          ///< s: measured packed line over the closure's [-]
+  int packed_points = 0;
+  double packed_r2 = 0;      ///< of dp against s W shape(U) over the packed levels
+  double plateau = 0;        ///< mean dp over the fluidized levels [Pa]
+  double plateau_spread = 0; ///< max |dp - plateau| over them [Pa]
+  int plateau_points = 0;
+  double u_mf = 0;           ///< where the packed line meets the plateau [m/s]; 0: unread
+};
+CurveReading read_curve(std::span<const CurveLevel> levels, bool up, double W, double packed_max,
+                        double fluidized_min, const std::function<double(double)>& shape,
+                        const std::function<double(double)>& inverse);
 
 // ---------------------------------------------------------------------------- scores
 

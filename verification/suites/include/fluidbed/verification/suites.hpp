@@ -18,7 +18,12 @@ enum class Kind {
   regime,     ///< 2D bed at one velocity: steady voidage and spread, bubbles tracked
   rain_down,  ///< plug against the top grid, velocity dropped: detachment-interface speed
   extreme,    ///< a run at an edge of the parameter space: refused, stopped, or checked
+  fluidization_curve,  ///< staircase ramp of the inlet up and down: dp(U), plateau, u_mf
 };
+
+/// The record `scenario` of a case kind: step-change, regime, rain-down, extremes,
+/// fluidization-curve.
+const char* scenario_name(Kind kind);
 
 /// One run of the speed-accuracy trade study (suite "trade"): which cost knob it turns from
 /// its group's base settings. Each knob is swept alone; its finest setting is the reference.
@@ -90,6 +95,17 @@ struct CaseSpec {
   /// Rain-down: the cases of one fit of speed against U - u_mf (aggregate_records); the fit's
   /// records are named `<fit_group>-fit/...`; empty: in no fit.
   std::string fit_group = "rain-down";
+  // fluidization curve: inlet levels as fractions of u_mf(eps of the packed bed), each held
+  // `hold` seconds and read over its last `window_fraction`; the rising branch, then the
+  // falling one. Levels <= packed_max u_mf make the packed line, >= fluidized_min the plateau.
+  std::vector<double> curve_up, curve_down;
+  double hold = 0;                   ///< each rising level [s]
+  double hold_down = 0;              ///< each falling level (the bed re-packs first) [s]
+  double window_fraction = 0.5;
+  double packed_max = 0.8, fluidized_min = 1.15;
+  double curve_slope_tolerance = 0.03, curve_plateau_tolerance = 0.01, curve_umf_tolerance = 0.03;
+  double curve_settled_tolerance = 0.005;  ///< largest |drift| of a level, absolute
+  std::string curve_reason;        ///< why these tolerances, for this bed
   std::vector<Expectation> expected;  ///< records not listed are expected to pass
   std::optional<TradeInfo> trade;      ///< suite "trade" only: records are informational
   std::optional<ExtremeInfo> extreme;  ///< Kind::extreme only
