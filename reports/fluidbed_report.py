@@ -152,7 +152,7 @@ def section_header(results, directory):
 
 
 def section_figures(results, directory, fig_dir):
-    """The paper's Figs. 1-5, each always written."""
+    """The paper's Figs. 1-5 and the fluidization curves, each always written."""
     water = rd.load_theory(directory, "water-glass")
     air = rd.load_theory(directory, "alumina-air")
     specs = [
@@ -166,12 +166,14 @@ def section_figures(results, directory, fig_dir):
          lambda p: rf.figure4(results, directory, air, p)),
         ("fig5.png", "Fig. 5", "Dynamic (rain-down) shock speed versus excess velocity",
          lambda p: rf.figure5(results, air, p)),
+        ("curves.png", "Fluidization curves", "Pressure drop versus inlet velocity, rising and "
+         "falling (beyond the paper)", lambda p: rf.figure_curves(results, p)),
     ]
     parts = ["<h2 id=\"figures\">Figures</h2>"]
     for file_name, label, title, draw in specs:
         path = os.path.join(fig_dir, file_name)
         caption = draw(path)
-        parts.append(f"<h3 id=\"{label.replace('. ', '').lower()}\">{esc(label)}: {esc(title)}</h3>")
+        parts.append(f"<h3 id=\"{label.replace('. ', '').replace(' ', '-').lower()}\">{esc(label)}: {esc(title)}</h3>")
         parts.append(embed(path, f"{label} {caption}", label))
     return "\n".join(parts)
 

@@ -411,6 +411,79 @@ def figure5(results, theory, path):
     return head + ("; " + "; ".join(notes) if notes else "") + tail
 
 
+# --- Fluidization curves (issue 16) ------------------------------------------------------
+
+
+def curve_records(results):
+    """{case: {quantity: record}} of the fluidization-curve records, in results order."""
+    out = {}
+    for r in results.get("cases", []):
+        if r.get("scenario") == "fluidization-curve" and isinstance(r.get("details"), dict):
+            out.setdefault(str(r.get("case")), {})[str(r.get("quantity"))] = r
+    return out
+
+
+def _number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value)
+
+
+def figure_curves(results, path):
+    """Pressure drop against the inlet velocity, rising and falling levels, and the PBM."""
+    cases = curve_records(results)
+    n = max(1, len(cases))
+    fig, axes = plt.subplots(1, n, figsize=(FIG_SIZE[0] * (1 if n == 1 else 0.62 * n), FIG_SIZE[1]),
+                             squeeze=False)
+    notes = []
+    if not cases:
+        _no_data(axes[0][0], "no data in this results folder\n(run fluidbed verify --suite quick "
+                 "(curve-*) to produce it)")
+    for ax, (case, recs) in zip(axes[0], cases.items()):
+        slope = recs.get("packed-slope-up", {})
+        details = slope.get("details") or {}
+        levels = [L for L in details.get("levels", []) if _number(L.get("U")) and _number(L.get("dp"))]
+        W = details.get("W")
+        for up, marker, color, label in ((True, "o-", "k", "DEM-CFD rising"),
+                                         (False, "s--", "C1", "DEM-CFD falling")):
+            pts = [(L["U"], L["dp"]) for L in levels if bool(L.get("up")) == up]
+            if pts:
+                ax.plot(_mm([p[0] for p in pts]), [p[1] for p in pts], marker, color=color,
+                        mfc="none" if not up else color, ms=5, lw=0.9, label=label)
+        line = [p for p in details.get("pbm_line", []) if len(p) == 2 and all(map(_number, p))]
+        if line:
+            ax.plot(_mm([p[0] for p in line]), [p[1] for p in line], "-", color="C0", lw=1.2,
+                    label="PBM: fixed bed at eps0, then W")
+        if _number(W):
+            ax.axhline(W, color="0.5", lw=0.7, ls=":", label=f"bed weight W = {W:.4g} Pa")
+        for key, color, label in (("u_mf_pbm_up", "C0", "PBM u_mf(eps0)"),
+                                  ("u_mf_up", "k", "read, rising"),
+                                  ("u_mf_down", "C1", "read, falling")):
+            if _number(details.get(key)) and details.get(key) > 0:
+                ax.axvline(details[key] * MM, color=color, lw=0.7, ls="-." if "pbm" in key else "--",
+                           label=f"{label}: {details[key] * MM:.3g} mm/s")
+        if not levels:
+            _no_data(ax, f"{case}: no levels in its records")
+        ax.set_xlabel("inlet velocity U (mm/s)")
+        ax.set_ylabel("pressure drop (Pa)")
+        ax.set_xlim(left=0)
+        ax.set_ylim(bottom=0)
+        ax.set_title(f"{case} ({rd.record_scene(slope, results.get('runs', {})) or '?'})",
+                     fontsize=9)
+        ax.legend(fontsize=6, loc="lower right")
+        ax.grid(True, alpha=0.3)
+        scores = []
+        for q in ("packed-slope-up", "plateau-up", "u-mf-up", "u-mf-down"):
+            r = recs.get(q)
+            if r and _number(r.get("error")):
+                scores.append(f"{q} {100 * r['error']:.2g} %")
+        notes.append(f"{case}: " + ", ".join(scores) if scores else f"{case}: no scores")
+    _save(fig, path)
+    return ("Points: the pressure drop of each held inlet level (mean over its last half), rising "
+            "(filled) and falling (open); blue line: the closure's fixed bed at the packed "
+            "voidage eps0 up to u_mf, then the bed weight W (theory); vertical lines: the PBM's "
+            "u_mf(eps0) and u_mf read where each branch's packed line meets its plateau. Errors: "
+            + ("; ".join(notes) if notes else "none") + ".")
+
+
 # --- Trade, extremes, performance --------------------------------------------------------
 
 

@@ -219,7 +219,7 @@ def check_fixture(work):
     if proc.returncode != 0:
         return
     figures = os.path.join(directory, "report-figures")
-    # Reference: the brief, fig1-5 always, trade-<base>.png per base of fixture/trade,
+    # Reference: the brief, fig1-5 and curves.png always, trade-<base>.png per base of fixture/trade,
     # extremes.png and perf.png because the fixture has extremes/ and bench/.
     with open(os.path.join(FIXTURE, "trade", "results.json"), encoding="utf-8") as f:
         trade = json.load(f)["trade"]
@@ -227,7 +227,8 @@ def check_fixture(work):
     for e in trade:
         if e["base"] not in bases:
             bases.append(e["base"])
-    expected = ([f"fig{i}.png" for i in range(1, 6)] + [f"trade-{b}.png" for b in bases]
+    expected = ([f"fig{i}.png" for i in range(1, 6)] + ["curves.png"]
+                + [f"trade-{b}.png" for b in bases]
                 + ["extremes.png", "perf.png"])
     for name in expected:
         assert_png(os.path.join(figures, name))
@@ -344,8 +345,8 @@ def check_bare(work):
     out = os.path.join(work, "bare-out")
     proc = run_generator(directory, out)
     check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
-    for i in range(1, 6):
-        assert_png(os.path.join(out, "report-figures", f"fig{i}.png"))
+    for name in [f"fig{i}.png" for i in range(1, 6)] + ["curves.png"]:
+        assert_png(os.path.join(out, "report-figures", name))
     path = os.path.join(out, "report.html")
     page = open(path, encoding="utf-8").read() if os.path.isfile(path) else ""
     # Reference: the brief, a section with no data says "no data in this results folder".

@@ -388,6 +388,18 @@ std::vector<CaseSpec> paper_cases() {
     c.fit_group = "paper-rain-down";
     v.push_back(c);
   }
+  // curve-glass-slow and curve-alumina-slow: the quick suite's fluidization curves with every
+  // level held twice as long, scored the same way: the quick curves' ramp is slow enough when
+  // these read the same within the tolerances (README: the fluidization curve).
+  for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) {
+    c.name += "-slow";
+    c.hold *= 2;
+    c.hold_down *= 2;
+    c.sample_interval *= 2;
+    c.duration *= 2;
+    c.doc += ", levels held twice as long";
+    v.push_back(c);
+  }
   return v;
 }
 
