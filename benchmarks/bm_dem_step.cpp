@@ -12,6 +12,7 @@
 // full water-glass bed (15000) takes ~7 min to pack on one core. Below
 // DemConfig::parallel_min_particles (4096) the step runs serially, so threads:2 equals threads:1.
 #include "fluidbed/solver/dem/packing.hpp"
+#include "fluidbed/solver/parallel.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/solver/dem/system.hpp"
 
@@ -76,7 +77,7 @@ DemSystem& settled(const std::string& name) {
 }
 
 void BM_dem_step(benchmark::State& state, const std::string& name, int threads) {
-  omp_set_num_threads(threads);
+  fluidbed::parallel::set_max_threads(threads);
   DemSystem& s = settled(name);
   DemSystem bed = s;  // each run starts from the same settled state
   for (auto _ : state) bed.step();

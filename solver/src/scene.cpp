@@ -109,6 +109,9 @@ std::vector<Param> build_table() {
              true, true),
       number("run.progress_interval", "s", 5.0, 0, 1e6, "wall-clock seconds between progress lines",
              false, true),
+      integer("run.threads", 0, 0, 1024,
+              "threads for the particle loops; 0: automatic (the free cores at the start, one "
+              "below 4096 particles, where threads cost more than they save); --threads sets it"),
   };
   for (const auto& s : dem::dem_param_specs())
     t.push_back(number("dem." + std::string(s.key), std::string(s.unit), s.default_value, s.min,

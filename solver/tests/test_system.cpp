@@ -1,5 +1,6 @@
 // Unit tests of DemSystem: input validation, neighbour list, determinism, stability guards.
 #include "fluidbed/solver/dem/packing.hpp"
+#include "fluidbed/solver/parallel.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/solver/dem/system.hpp"
 
@@ -107,14 +108,14 @@ TEST_CASE("Verlet list holds every pair within contact distance + skin", "[neigh
 TEST_CASE("results are bitwise independent of the thread count", "[determinism]") {
   for (Mode mode : {Mode::planar, Mode::full3d}) {
     auto run = [mode](int threads) {
-      omp_set_num_threads(threads);
+      fluidbed::parallel::set_max_threads(threads);
       DemSystem s = small_bed(mode, 200);
       s.run(3000);
       return s.particles();
     };
     const Particles a = run(1);
     const Particles b = run(2);
-    omp_set_num_threads(omp_get_num_procs());
+    fluidbed::parallel::set_max_threads(0);
     CHECK(a.x == b.x);
     CHECK(a.y == b.y);
     CHECK(a.z == b.z);
@@ -224,4 +225,21 @@ TEST_CASE("stability report of the paper's water case", "[stability]") {
   CHECK(r.omega_dt_pp == Approx(1.97).epsilon(0.01));
   CHECK_FALSE(r.within_limit);
   CHECK_THROWS_WITH(s.step(), Catch::Contains("dt = 1e-05 s"));
+}
+
+TEST_CASE("thread policy: serial below the work threshold, the set count above", "[threads]") {
+  // Reference: parallel.hpp's contract. Automatic: within [1, cores of the affinity mask].
+  using namespace fluidbed::parallel;
+  set_max_threads(0);
+  const int automatic = max_threads();
+  CHECK(automatic >= 1);
+  CHECK(automatic <= omp_get_num_procs());
+  CHECK(threads_for(min_items - 1) == 1);
+  CHECK(threads_for(min_items) == automatic);
+  set_max_threads(3);
+  CHECK(max_threads() == 3);
+  CHECK(threads_for(100) == 1);
+  CHECK(threads_for(100000) == 3);
+  set_max_threads(0);
+  CHECK(max_threads() >= 1);  // re-chosen from the load of the moment
 }

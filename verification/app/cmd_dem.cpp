@@ -1,6 +1,7 @@
 // `fluidbed dem`: pack a bed of one of the paper's scenes, report the time-step stability, the
 // packed voidage against the paper's, and the cost in ns per particle-step.
 #include "subcommand.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
@@ -27,6 +28,7 @@ using namespace fluidbed::dem;
 struct DemOptions {
   std::string preset;
   std::uint64_t seed = 1;
+  int threads = 0;
   std::optional<int> particles;
   std::optional<double> dt;
   std::string out;
@@ -80,6 +82,10 @@ void write_lammps_data(const DemSystem& s, const std::string& path) {
 }
 
 int run_dem(const DemOptions& o) {
+  if (o.threads < 0 || o.threads > 1024)
+    throw std::invalid_argument("dem: --threads = " + std::to_string(o.threads) +
+                                " is outside the allowed range [0, 1024] (0: automatic)");
+  fluidbed::parallel::set_max_threads(o.threads);
   const DemScene& scene = dem_scene(o.preset);
   if (o.particles && (*o.particles < 1 || *o.particles > max_particles))
     throw std::invalid_argument("dem: particles = " + std::to_string(*o.particles) +
@@ -102,7 +108,7 @@ int run_dem(const DemOptions& o) {
   nlohmann::json j;
   j["preset"] = scene.name;
   j["mode"] = o.mode;
-  j["threads"] = omp_get_max_threads();
+  j["threads"] = fluidbed::parallel::max_threads();
   if (!o.from.empty()) {
     sys.load_checkpoint(o.from);
   } else {
@@ -153,7 +159,7 @@ int run_dem(const DemOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("fluidbed dem: %s (%s), %zu particles, %s mode, %d threads\n", scene.name.c_str(),
-                scene.description.c_str(), sys.size(), o.mode.c_str(), omp_get_max_threads());
+                scene.description.c_str(), sys.size(), o.mode.c_str(), fluidbed::parallel::max_threads());
     if (j.contains("packing"))
       std::printf("packing: settled %s after %.4g s (%lld steps of dt_settle = %.3g s)\n",
                   j["packing"]["converged"].get<bool>() ? "yes" : "NO",
@@ -179,6 +185,8 @@ Subcommand dem_command() {
             auto o = std::make_shared<DemOptions>();
             sub.add_option("--preset", o->preset, "scene: water-glass | alumina-air")->required();
             sub.add_option("--seed", o->seed, "RNG seed of the initial velocities");
+            sub.add_option("--threads", o->threads,
+                           "threads for the particle loops (0: automatic, the free cores)");
             sub.add_option("--particles", o->particles, "number of particles (default: the paper's)");
             sub.add_option("--dt", o->dt, "time step [s] (default: the paper's)");
             sub.add_option("--mode", o->mode, "planar (z locked, fast) | 3d (between walls)");

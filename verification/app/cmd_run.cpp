@@ -22,11 +22,13 @@ struct RunOptions {
   std::optional<double> duration;
   std::vector<std::string> sets;
   bool quiet = false;
+  std::optional<int> threads;
 };
 
 int run_scene(const RunOptions& o) {
   scene::Scene s = scene::Scene::named(o.scene);
   for (const auto& a : o.sets) s.set(a);
+  if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
   const double duration = o.duration ? *o.duration : s.number("run.duration");
   CoupledRun run(s, !o.quiet);
   run.run(duration, o.out);
@@ -69,6 +71,8 @@ Subcommand run_command() {
             sub.add_option("--duration", o->duration, "simulated time [s] (default run.duration)");
             sub.add_option("--set", o->sets, "override a scene key: --set fluid.nx=18 (repeatable)");
             sub.add_flag("--quiet", o->quiet, "no progress lines");
+            sub.add_option("--threads", o->threads,
+                           "threads for the particle loops (sets run.threads; 0: automatic)");
             return [o] { return run_scene(*o); };
           }};
 }

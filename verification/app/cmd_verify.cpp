@@ -4,6 +4,7 @@
 // voidage fields, case.json, log.txt). Exit status: 0 when every record has its expected outcome,
 // 1 when one does not, 2 when a case failed to run.
 #include "subcommand.hpp"
+#include "fluidbed/solver/parallel.hpp"
 #include "theory_json.hpp"
 
 #include "fluidbed/solver/scene.hpp"
@@ -74,7 +75,7 @@ std::string last_line_with(const fs::path& p, const std::string& key) {
 }
 
 int run_one(const VerifyOptions& o) {
-  omp_set_num_threads(1);
+  fluidbed::parallel::set_max_threads(1);
   for (const auto& c : v::suite_cases(o.suite))
     if (c.name == o.only_case) {
       v::CaseOptions co;

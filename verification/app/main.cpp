@@ -1,5 +1,6 @@
 // fluidbed: the command-line entry point. Subcommands come from the registry in subcommands.cpp.
 #include "subcommand.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include <exception>
 #include <iostream>
@@ -7,6 +8,8 @@
 #include <string>
 
 int main(int argc, char** argv) {
+  // OpenMP threads wait passively (the runtime reads the policy at load: re-executes once).
+  fluidbed::parallel::ensure_passive_wait(argv);
   CLI::App app{"fluidbed: DEM-CFD fluidized beds scored against the Particle Bed Model"};
   app.require_subcommand(1);
   std::map<std::string, std::function<int()>> actions;

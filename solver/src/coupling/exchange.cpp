@@ -1,4 +1,5 @@
 #include "fluidbed/solver/coupling/exchange.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/drag.hpp"
@@ -29,7 +30,7 @@ class ClosureExchange final : public Exchange {
     Re_.resize(n);
     const double rho_over_mu = m_.rho_f / m_.mu;
     const double stokes = 3.0 * pi * m_.mu;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
     for (std::size_t i = 0; i < n; ++i) {
       const double eps_i = w.at_particle(i, f.eps);
       const double sx = w.at_particle(i, f.ux) - p.vx[i];
@@ -56,7 +57,7 @@ class ClosureExchange final : public Exchange {
   ExchangeLedger apply_forces(dem::Particles& p, const CellWeights& w,
                               const CellFields& f) override {
     const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
     for (std::size_t i = 0; i < n; ++i) {
       const double R = p.radius[i];
       const double V_p = 4.0 / 3.0 * pi * R * R * R;

@@ -1,4 +1,5 @@
 #include "fluidbed/solver/coupling/voidage.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/range_error.hpp"
@@ -120,7 +121,7 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   const std::size_t n = x.size();
   cell_.assign(n * slots_, 0);
   weight_.assign(n * slots_, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
   for (std::size_t i = 0; i < n; ++i) {
     if (method_ == VoidageMethod::exact)
       exact_weights(i, x[i], y[i], radius[i]);

@@ -1,5 +1,6 @@
 // Neighbour search of DemSystem: cell binning + half Verlet list with skin (neighbor_list.hpp).
 #include "fluidbed/solver/dem/system.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -94,7 +95,7 @@ void DemSystem::build_neighbors() {
       }
     }
   };
-#pragma omp parallel for schedule(static) if (ni >= par_min)
+#pragma omp parallel for schedule(static) if (ni >= par_min) num_threads(parallel::max_threads())
   for (std::int64_t i = 0; i < ni; ++i) {
     std::int32_t c = 0;
     scan(i, [&](std::int32_t, double) { ++c; });
@@ -112,7 +113,7 @@ void DemSystem::build_neighbors() {
     fresh.fz.assign(np, 0.0), fresh.mx.assign(np, 0.0), fresh.my.assign(np, 0.0);
   }
   const bool has_old = nl_.row_start.size() == n + 1;
-#pragma omp parallel for schedule(static) if (ni >= par_min)
+#pragma omp parallel for schedule(static) if (ni >= par_min) num_threads(parallel::max_threads())
   for (std::int64_t i = 0; i < ni; ++i) {
     const std::size_t begin = static_cast<std::size_t>(fresh.row_start[i]);
     std::size_t k = begin;

@@ -5,6 +5,7 @@
 #include "fluidbed/theory/constants.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -101,6 +102,7 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
   const auto check_steps = std::max<std::int64_t>(1, std::llround(o.check_interval / c.dt));
   const double min_time = o.min_time > 0 ? o.min_time : std::sqrt(2.0 * c.box_height / c.gravity);
   const double t0 = sys.time();
+  auto last_progress = std::chrono::steady_clock::now();
   while (true) {
     sys.run(check_steps);
     r.steps += check_steps;
@@ -108,6 +110,13 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
     r.ke_per_particle =
         (e.kinetic_translational + e.kinetic_rotational) / static_cast<double>(p.size());
     r.settle_time = sys.time() - t0;
+    if (o.progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_interval) {
+        o.progress(r.settle_time, r.ke_per_particle / r.ke_threshold, r.dt_settle);
+        last_progress = now;
+      }
+    }
     if (r.settle_time >= min_time && r.ke_per_particle < r.ke_threshold) {
       r.converged = true;
       break;

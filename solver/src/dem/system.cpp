@@ -1,4 +1,5 @@
 #include "fluidbed/solver/dem/system.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/theory/constants.hpp"
@@ -154,7 +155,8 @@ void DemSystem::step_impl() {
   const std::int64_t par_min = config_.parallel_min_particles;
   Particles& p = p_;
   const PairList& nl = nl_;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= par_min)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= par_min) \
+    num_threads(parallel::max_threads())
   for (std::int64_t i = 0; i < n; ++i) {
     const double im = p.inv_mass[i], iI = p.inv_inertia[i];
     p.vx[i] += half * p.fx[i] * im;
@@ -605,7 +607,7 @@ void DemSystem::forces_and_kick_impl(bool first_evaluation) {
   SweepBad bad;
   int threads = 1;
 #ifdef _OPENMP
-  if (n >= config_.parallel_min_particles) threads = omp_get_max_threads();
+  if (n >= config_.parallel_min_particles) threads = parallel::max_threads();
 #endif
   if (threads <= 1) {
     sweep<M, Periodic, OneSpecies, 0>(d, 0, n, bad);

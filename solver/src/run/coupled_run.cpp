@@ -1,4 +1,5 @@
 #include "fluidbed/solver/coupled_run.hpp"
+#include "fluidbed/solver/parallel.hpp"
 
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/format.hpp"
@@ -79,6 +80,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
   material_ = {scene_.number("material.d"), scene_.number("material.rho_p"),
                scene_.number("material.rho_f"), scene_.number("material.mu")};
   theory::validate(material_);  // rho_p > rho_f among others
+  if (const auto threads = scene_.integer("run.threads"); threads > 0)
+    parallel::set_max_threads(static_cast<int>(threads));
   const dem::DemConfig cfg = dem_config(scene_, material_);
   dem::validate(cfg);
   if (cfg.box_depth < material_.d)
@@ -114,6 +117,18 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
   pack.lattice_fill = scene_.number("packing.lattice_fill");
   pack.random_speed = scene_.number("packing.random_speed");
   const auto t_pack = Clock::now();
+  if (verbose_) {
+    pack.progress_interval = scene_.number("run.progress_interval");
+    pack.progress = [&, max_time = pack.max_time](double t, double ke_ratio, double dt_settle) {
+      std::printf("[pack] settling %d particles: t = %.4f s simulated (limit %.4g s), "
+                  "kinetic energy %.3g x the settled threshold, dt_settle = %.3g s, %.0f s wall\n",
+                  pack.n_particles, t, max_time, ke_ratio, dt_settle, seconds_since(t_pack));
+      std::fflush(stdout);
+    };
+    std::printf("[pack] placing %d particles and settling them (progress every %.3g s)\n",
+                pack.n_particles, pack.progress_interval);
+    std::fflush(stdout);
+  }
   dem::place_lattice(*dem_, pack);
   if (with_fluid) {
     // Settle in the fluid at rest: buoyancy rho_f g V_p as a held external force, so that the
@@ -221,7 +236,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
 std::string CoupledRun::description() const {
   std::ostringstream s;
   s << "[run] scene " << summary_.scene << ": " << dem_->size() << " particles, "
-    << (scene_.text("particles.mode")) << ", dt_dem = " << summary_.dt_dem << " s";
+    << (scene_.text("particles.mode")) << ", dt_dem = " << summary_.dt_dem << " s, "
+    << parallel::threads_for(static_cast<std::int64_t>(dem_->size())) << " thread(s)";
   if (fluid_) {
     s << "; fluid " << cells_.nx << " x " << cells_.ny << " cells, closure "
       << scene_.text("fluid.closure") << ", voidage " << scene_.text("fluid.voidage_method")

@@ -6,6 +6,7 @@
 // Voidage of the settled bed (bed_voidage): surface height h = mean over columns of width d of
 // the highest particle top (y + R) in the column; eps0 = 1 - V_s(y < h) / (W h D), with V_s the
 // exact volume of the spheres below h (spherical caps for those cut by h) and D = box_depth.
+#include <functional>
 #include <cstdint>
 
 namespace fluidbed::dem {
@@ -29,6 +30,11 @@ struct PackingOptions {
   /// ever moves, so the paper's dt cannot resolve these impacts: see stability.hpp).
   double dt_settle = 0.0;
   double steps_per_contact = 10.0;  ///< [-] for the automatic dt_settle
+  /// Called at a KE check once at least progress_interval wall seconds have passed since the
+  /// last call (empty: silent): settling time so far [s], mean KE per particle over the
+  /// threshold [-], dt_settle [s].
+  std::function<void(double t, double ke_over_threshold, double dt_settle)> progress;
+  double progress_interval = 5.0;  ///< [s] wall clock
 };
 
 /// Places n_particles on a rectangular lattice (spacing >= 2R + gap) from the bottom up, with
