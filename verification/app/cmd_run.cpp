@@ -23,6 +23,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   bool quiet = false;
   std::optional<int> threads;
+  std::string from;
 };
 
 int run_scene(const RunOptions& o) {
@@ -30,7 +31,7 @@ int run_scene(const RunOptions& o) {
   for (const auto& a : o.sets) s.set(a);
   if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
   const double duration = o.duration ? *o.duration : s.number("run.duration");
-  CoupledRun run(s, !o.quiet);
+  CoupledRun run(s, !o.quiet, o.from);
   run.run(duration, o.out);
   return 0;
 }
@@ -71,6 +72,9 @@ Subcommand run_command() {
             sub.add_option("--duration", o->duration, "simulated time [s] (default run.duration)");
             sub.add_option("--set", o->sets, "override a scene key: --set fluid.nx=18 (repeatable)");
             sub.add_flag("--quiet", o->quiet, "no progress lines");
+            sub.add_option("--from", o->from,
+                           "start from the packed bed of an earlier run folder (its packed.ckpt; "
+                           "the packing keys must match)");
             sub.add_option("--threads", o->threads,
                            "threads for the particle loops (sets run.threads; 0: automatic)");
             return [o] { return run_scene(*o); };

@@ -13,3 +13,7 @@ add_test(NAME "cli:scene-errors"
 add_test(NAME "cli:report"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_report_cli.py $<TARGET_FILE:fluidbed>
                  ${CMAKE_SOURCE_DIR}/reports/tests/fixture ${CMAKE_CURRENT_BINARY_DIR}/report-cli)
+# `fluidbed run --from DIR`: bitwise the run that packed; packing keys checked by name.
+add_test(NAME "cli:run-from-packed-bed"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_run_from.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_CURRENT_BINARY_DIR}/run-from)

@@ -76,7 +76,34 @@ dem::DemConfig dem_config(const scene::Scene& s, const theory::Material& m) {
 
 }  // namespace
 
-CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene), verbose_(verbose) {
+namespace {
+
+/// The keys that define a packed bed, with their values (packed.json).
+nlohmann::json packing_keys(const scene::Scene& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& p : scene::params()) {
+    const std::string section = p.key.substr(0, p.key.find('.'));
+    const bool defines = section == "material" || section == "particles" || section == "packing" ||
+                         section == "box" || section == "dem" || p.key == "fluid.enabled";
+    if (!defines || p.key == "particles.frozen" || p.key == "dem.allow_unstable_dt") continue;
+    switch (p.type) {
+      case scene::Type::number: j[p.key] = s.number(p.key); break;
+      case scene::Type::integer: j[p.key] = s.integer(p.key); break;
+      case scene::Type::boolean: j[p.key] = s.flag(p.key); break;
+      case scene::Type::text: j[p.key] = s.text(p.key); break;
+      case scene::Type::numbers: j[p.key] = s.numbers(p.key); break;
+    }
+  }
+  return j;
+}
+
+constexpr const char* packed_checkpoint = "packed.ckpt";
+constexpr const char* packed_record = "packed.json";
+
+}  // namespace
+
+CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::string& packed_from)
+    : scene_(scene), verbose_(verbose) {
   material_ = {scene_.number("material.d"), scene_.number("material.rho_p"),
                scene_.number("material.rho_f"), scene_.number("material.mu")};
   theory::validate(material_);  // rho_p > rho_f among others
@@ -117,7 +144,25 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
   pack.lattice_fill = scene_.number("packing.lattice_fill");
   pack.random_speed = scene_.number("packing.random_speed");
   const auto t_pack = Clock::now();
-  if (verbose_) {
+  nlohmann::json packed;
+  if (!packed_from.empty()) {
+    // Refused before anything runs: the folder, its files, and every key that packed the bed.
+    const std::string ck = packed_from + "/" + packed_checkpoint, rec = packed_from + "/" + packed_record;
+    if (!std::filesystem::exists(ck) || !std::filesystem::exists(rec))
+      throw std::invalid_argument("--from " + packed_from + ": no packed bed there (" +
+                                  packed_checkpoint + " and " + packed_record +
+                                  " are written by a run that starts at t = 0 with --out)");
+    std::ifstream(rec) >> packed;
+    const nlohmann::json here = packing_keys(scene_);
+    for (const auto& [key, value] : here.items())
+      if (!packed.at("keys").contains(key) || packed.at("keys").at(key) != value)
+        throw std::invalid_argument(
+            "--from " + packed_from + ": " + key + " = " + value.dump() + " here, but the bed " +
+            "there was packed with " + key + " = " +
+            (packed.at("keys").contains(key) ? packed.at("keys").at(key).dump() : "(absent)") +
+            "; the packing keys must be equal (material, particles, packing, box, dem)");
+  }
+  if (verbose_ && packed_from.empty()) {
     pack.progress_interval = scene_.number("run.progress_interval");
     pack.progress = [&, max_time = pack.max_time](double t, double ke_ratio, double dt_settle) {
       std::printf("[pack] settling %d particles: t = %.4f s simulated (limit %.4g s), "
@@ -129,6 +174,17 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
                 pack.n_particles, pack.progress_interval);
     std::fflush(stdout);
   }
+  if (!packed_from.empty()) {
+    dem_->load_checkpoint(packed_from + "/" + packed_checkpoint);
+    const auto& pk = packed.at("packing");
+    packing_.eps0 = pk.at("eps0").get<double>();
+    packing_.surface_height = pk.at("surface_height").get<double>();
+    packing_.settle_time = pk.at("settle_time").get<double>();
+    packing_.converged = pk.at("converged").get<bool>();
+    packing_.dt_settle = pk.at("dt_settle").get<double>();
+    packing_.steps = pk.at("steps").get<std::int64_t>();
+    packed_from_ = packed_from;
+  } else {
   dem::place_lattice(*dem_, pack);
   if (with_fluid) {
     // Settle in the fluid at rest: buoyancy rho_f g V_p as a held external force, so that the
@@ -140,8 +196,10 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose) : scene_(scene),
     }
   }
   packing_ = dem::settle(*dem_, pack);
+  }
   stability_ = dem::stability_report(*dem_);
   if (verbose_) {
+    if (!packed_from_.empty()) std::printf("[pack] loaded from %s/%s\n", packed_from_.c_str(), packed_checkpoint);
     std::printf("[pack] %d particles settled in %.3f s simulated (%.1f s wall): eps0 = %.4f, "
                 "surface %.4f m%s\n",
                 pack.n_particles, packing_.settle_time, seconds_since(t_pack), packing_.eps0,
@@ -543,6 +601,20 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
   if (output) {
     std::filesystem::create_directories(out_dir);
     std::ofstream(out_dir + "/scene.toml") << scene_.to_toml();
+    if (t_ == 0 && summary_.dem_steps == 0) {  // the packed bed, for `run --from`
+      dem_->save_checkpoint(out_dir + "/" + packed_checkpoint);
+      nlohmann::json rec{{"keys", packing_keys(scene_)},
+                         {"commit", FLUIDBED_COMMIT},
+                         {"packed_from", packed_from_.empty() ? nlohmann::json(nullptr)
+                                                               : nlohmann::json(packed_from_)},
+                         {"packing", {{"eps0", packing_.eps0},
+                                      {"surface_height", packing_.surface_height},
+                                      {"settle_time", packing_.settle_time},
+                                      {"converged", packing_.converged},
+                                      {"dt_settle", packing_.dt_settle},
+                                      {"steps", packing_.steps}}}};
+      std::ofstream(out_dir + "/" + packed_record) << rec.dump(2) << '\n';
+    }
   }
   const double t_end = t_ + duration;
   const double dt_out = scene_.number("run.output_interval");

@@ -79,10 +79,17 @@ struct RunSummary {
 class CoupledRun {
  public:
   /// Validates the scene and builds everything; packs the bed (deterministic for the seed).
-  explicit CoupledRun(const scene::Scene& scene, bool verbose = true);
+  /// With `packed_from` (a run folder), the packed bed is loaded from its packed.ckpt instead
+  /// of packed again; every key that defines the packing (material, particles but frozen,
+  /// packing, box, dem but allow_unstable_dt, fluid.enabled) must equal the one recorded in its
+  /// packed.json, or the run is refused naming the key. The run is then bitwise the one that
+  /// packed.
+  explicit CoupledRun(const scene::Scene& scene, bool verbose = true,
+                      const std::string& packed_from = "");
 
   /// Advances `duration` seconds. With an output folder, writes timeseries.csv, summary.json,
-  /// scene.toml and VTK snapshots there, and prints progress lines.
+  /// scene.toml and VTK snapshots there, and prints progress lines; a run that starts at t = 0
+  /// writes its packed bed there as well (packed.ckpt, packed.json: `run --from`).
   void run(double duration, const std::string& out_dir = "");
 
   /// Runs until t (absolute run time) without output (used by verification cases).
@@ -135,6 +142,7 @@ class CoupledRun {
 
   scene::Scene scene_;
   bool verbose_;
+  std::string packed_from_;  ///< run folder the packed bed was loaded from (empty: packed here)
   theory::Material material_;
   std::unique_ptr<dem::DemSystem> dem_;
   dem::PackingResult packing_;
