@@ -26,5 +26,5 @@ endif()
 
 # The coupled run writes JSON summaries and records the source commit.
 target_link_libraries(fluidbed_solver PUBLIC nlohmann_json::nlohmann_json)
-set_source_files_properties(src/run/coupled_run.cpp PROPERTIES
+set_source_files_properties(src/run/coupled_run.cpp src/version.cpp PROPERTIES
   COMPILE_DEFINITIONS FLUIDBED_COMMIT="${FLUIDBED_COMMIT}")

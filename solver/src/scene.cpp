@@ -296,7 +296,16 @@ void Scene::set(std::string_view assignment) {
   if (eq == std::string_view::npos)
     throw std::invalid_argument("--set expects key=value, got '" + std::string(assignment) + "'");
   const std::string key(assignment.substr(0, eq));
-  const std::string raw(assignment.substr(eq + 1));
+  auto trim = [](std::string v) {
+    const auto b = v.find_first_not_of(" \t"), e = v.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+  };
+  // TOML spellings are accepted as well: "text" or 'text', [a, b, c].
+  std::string raw = trim(std::string(assignment.substr(eq + 1)));
+  auto unwrap = [&](char open, char close) {
+    if (raw.size() >= 2 && raw.front() == open && raw.back() == close)
+      raw = trim(raw.substr(1, raw.size() - 2));
+  };
   const Param& p = param(key);
   const std::string source = "--set " + key;
   auto parse_double = [&](const std::string& s) {
@@ -319,12 +328,17 @@ void Scene::set(std::string_view assignment) {
         throw std::invalid_argument(source + ": '" + raw + "' must be true or false");
       set_value(key, raw == "true", source);
       break;
-    case Type::text: set_value(key, raw, source); break;
+    case Type::text:
+      unwrap('"', '"');
+      unwrap('\'', '\'');
+      set_value(key, raw, source);
+      break;
     case Type::numbers: {
+      unwrap('[', ']');
       std::vector<double> a;
       std::stringstream ss(raw);
       std::string item;
-      while (std::getline(ss, item, ',')) a.push_back(parse_double(item));
+      while (std::getline(ss, item, ',')) a.push_back(parse_double(trim(item)));
       set_value(key, a, source);
       break;
     }

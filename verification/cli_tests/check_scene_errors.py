@@ -36,5 +36,23 @@ expect_error(["run", "SCENE"], "inlet.times", toml="[inlet]\ntimes = [0.0, 1.0]\
 expect_error(["run", "water-glass", "--set", "dem.dt=0.5"], "dem.dt = 0.5", "(0, 0.01]")
 expect_error(["run", "no-such-scene"], "no-such-scene", "water-glass")
 
+expect_error(["rnu", "water-glass"], "'rnu' is not a subcommand", "did you mean 'run'?")
+expect_error(["frobnicate"], "'frobnicate' is not a subcommand", "subcommands: ")
+
+
+def expect_print(args, *needles):
+    """A command that must succeed and print every needle (the TOML spellings of --set)."""
+    r = subprocess.run([exe, *args], capture_output=True, text=True, timeout=60)
+    ok = r.returncode == 0 and all(n in r.stdout for n in needles)
+    print(("ok   " if ok else "FAIL ") + " ".join(args) + (" -> " + r.stderr.strip() if not ok else ""))
+    if not ok:
+        failures.append(args)
+
+
+expect_print(["scene", "--print", "water-glass", "--set", "inlet.times=[0.0, 2.5]",
+              "--set", "inlet.velocities=[1e-3, 2e-3]", "--set", 'inlet.profile="ramp"'],
+             "times = [0, 2.5]", "velocities = [0.001, 0.002]", 'profile = "ramp"')
+expect_print(["--version"], "fluidbed 0.1.0 (commit ")
+
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
