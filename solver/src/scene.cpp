@@ -67,6 +67,9 @@ std::vector<Param> build_table() {
              false, true),
       number("packing.random_speed", "m/s", 0.05, 0, 10,
              "initial velocity components uniform in +- random_speed", true, true),
+      flag("packing.allow_unsettled", false,
+           "carry on when settling reaches packing.max_time before the bed is at rest (a dilute "
+           "start, a resume that loads its particles); false: that is an error"),
       flag("particles.frozen", false,
            "hold the particles fixed after packing (fixed-bed runs: the fluid moves alone)"),
       flag("box.periodic_x", false, "periodic across the width instead of side walls"),
@@ -231,6 +234,10 @@ Scene Scene::from_toml(std::string_view text_in, const std::string& source) {
     s << source << ": TOML error: " << e.description() << " at line " << e.source().begin.line;
     throw std::invalid_argument(s.str());
   }
+  if (root.empty())
+    throw std::invalid_argument(source + ": the scene sets no key; an empty scene would run "
+                                "every default (15000 particles). Start from a shipped scene: "
+                                "fluidbed scene --print water-glass");
   Scene scene;
   for (const auto& [section, node] : root) {
     const auto* table = node.as_table();

@@ -111,6 +111,12 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     parallel::set_max_threads(static_cast<int>(threads));
   const dem::DemConfig cfg = dem_config(scene_, material_);
   dem::validate(cfg);
+  for (const auto& [key, extent] : {std::pair<const char*, double>{"dem.box_width", cfg.box_width},
+                                    {"dem.box_height", cfg.box_height}})
+    if (extent < material_.d)
+      throw std::invalid_argument(std::string(key) + " = " + num(extent) +
+                                  " m is outside the allowed range [material.d = " +
+                                  num(material_.d) + ", 10] m: the box must hold one particle");
   if (cfg.box_depth < material_.d)
     throw std::invalid_argument("dem.box_depth = " + num(cfg.box_depth) +
                                 " m is outside the allowed range [material.d = " +
@@ -197,6 +203,14 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   }
   packing_ = dem::settle(*dem_, pack);
   }
+  if (!packing_.converged && !scene_.flag("packing.allow_unsettled"))
+    throw std::invalid_argument(
+        "packing: the bed was not at rest after packing.max_time = " +
+        num(scene_.number("packing.max_time")) + " s (mean kinetic energy " +
+        num(packing_.ke_per_particle) + " J per particle, settled below " +
+        num(packing_.ke_threshold) + " J; eps0 would be " + num(packing_.eps0) +
+        "): raise packing.max_time, lower packing.lattice_fill, or set "
+        "packing.allow_unsettled = true");
   stability_ = dem::stability_report(*dem_);
   if (verbose_) {
     if (!packed_from_.empty()) std::printf("[pack] loaded from %s/%s\n", packed_from_.c_str(), packed_checkpoint);

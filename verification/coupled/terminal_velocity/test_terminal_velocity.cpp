@@ -34,6 +34,7 @@ Settling settle_one(const std::string& preset, double height_in_d, double cell_i
   s.set("fluid.ny=" + std::to_string(static_cast<int>(std::lround(H / (cell_in_d * d)))));
   s.set("inlet.velocities=0");
   s.set("fluid.eps_floor=0.01");
+  s.set("packing.allow_unsettled=true");  // the test places its particle itself, below
   CoupledRun run(s, false);
   auto& p = run.dem().particles();
   p.y[0] = 0.75 * H;

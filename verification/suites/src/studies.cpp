@@ -192,7 +192,7 @@ const std::vector<std::string> small_air{"particles.count=300", "dem.box_width=7
                                          "box.periodic_x=true"};
 // Particles left where the lattice puts them (no settling): a dilute suspension at rest.
 const std::vector<std::string> spread{"packing.max_time=1e-6", "packing.lattice_fill=0.95",
-                                      "packing.random_speed=0"};
+                                      "packing.random_speed=0", "packing.allow_unsettled=true"};
 
 const char* at_rest_reason =
     "1 % relative on the mean bed voidage against the packed eps0: below u_mf a bed must stay "

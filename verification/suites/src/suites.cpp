@@ -588,6 +588,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
       s.set("inlet.velocities=" + str(ck.at("inlet_after_event").get<double>()));
     }
     s.set("packing.max_time=1e-4");  // the particles come from the checkpoint
+    s.set("packing.allow_unsettled=true");
   }
   const auto t0 = Clock::now();
   CoupledRun run(s, o.verbose && !o.rescore);
