@@ -46,10 +46,10 @@ TEST_CASE("a free packed bed below u_mf gives the frozen bed pressure drop", "[c
   const double dp_frozen = frozen.sample().pressure_drop;
   // The lag: right after the step the free bed's drop is far below the frozen one, because
   // the drag unloads the contacts and the bed expands, drawing fluid in (consolidation,
-  // time scale ~ bed compression / u_mf ~ 0.1-0.2 s here; measured 0.48 at 0.05 s).
+  // time scale ~ bed compression / u_mf ~ 0.1-0.2 s here; measured 0.499 at 0.05 s).
   free.advance_to(0.05);
   const double early = free.sample().pressure_drop / dp_frozen;
-  // Settled: after ~12 consolidation times the two agree within 1 % (measured 0.2 %).
+  // Settled: after ~12 consolidation times the two agree within 1 % (measured 0.13 %).
   free.advance_to(2.0);
   const double late = free.sample().pressure_drop / dp_frozen;
   std::printf("U = %.4g m/s: frozen dp = %.5g Pa; free/frozen at 0.05 s %.4f, at 2 s %.5f\n", U,
