@@ -37,7 +37,7 @@ TEST_CASE("a free packed bed below u_mf gives the frozen bed pressure drop", "[c
                              m.number("material.rho_f"), m.number("material.mu")};
   // Both runs pack the same bed (same seed); the inlet steps to half of its u_mf.
   REQUIRE(free.packing().eps0 == frozen.packing().eps0);
-  const double U = 0.5 * theory::ParticleBed(mat, "difelice", frozen.packing().eps0).u_mf();
+  const double U = 0.5 * theory::ParticleBed(mat, m.text("fluid.closure"), frozen.packing().eps0).u_mf();
   const coupling::InletSchedule half({0.0}, {U}, coupling::InletSchedule::Profile::step);
   frozen.set_inlet(half);
   free.set_inlet(half);

@@ -454,22 +454,25 @@ struct Row {
 };
 
 
-/// Shifts a step schedule so that absolute time t0 becomes 0 (resume).
-void shift_schedule(scene::Scene& s, double t0) {
-  const auto times = s.numbers("inlet.times");
-  const auto vel = s.numbers("inlet.velocities");
-  std::string ts = "0", vs;
-  double v0 = vel.front();
-  for (std::size_t i = 0; i < times.size(); ++i)
-    if (times[i] <= t0) v0 = vel[i];
-  vs = str(v0);
-  for (std::size_t i = 0; i < times.size(); ++i)
-    if (times[i] > t0) {
-      ts += "," + str(times[i] - t0);
-      vs += "," + str(vel[i]);
+/// The part of a step schedule from absolute time t0 on, in the time of a run resumed at t0.
+coupling::InletSchedule schedule_from(const coupling::InletSchedule& in, double t0) {
+  std::vector<double> times{0.0}, vel{in.at(t0)};
+  for (std::size_t i = 0; i < in.times().size(); ++i)
+    if (in.times()[i] > t0) {
+      times.push_back(in.times()[i] - t0);
+      vel.push_back(in.velocities()[i]);
     }
-  s.set("inlet.times=" + ts);
-  s.set("inlet.velocities=" + vs);
+  return coupling::InletSchedule(times, vel, coupling::InletSchedule::Profile::step);
+}
+
+/// Shifts the scene's step schedule so that absolute time t0 becomes 0 (resume).
+void shift_schedule(scene::Scene& s, double t0) {
+  const auto shifted = schedule_from(
+      coupling::InletSchedule(s.numbers("inlet.times"), s.numbers("inlet.velocities"),
+                              coupling::InletSchedule::Profile::step),
+      t0);
+  s.set_value("inlet.times", shifted.times(), "resume");
+  s.set_value("inlet.velocities", shifted.velocities(), "resume");
 }
 
 using Clock = std::chrono::steady_clock;
@@ -508,16 +511,6 @@ struct DriveHooks {
   std::function<coupling::InletSchedule(double eps_ref)> inlet_from_bed;
 };
 
-/// The part of a step schedule from absolute time t0 on, in the time of a run resumed at t0.
-coupling::InletSchedule schedule_from(const coupling::InletSchedule& in, double t0) {
-  std::vector<double> times{0.0}, vel{in.at(t0)};
-  for (std::size_t i = 0; i < in.times().size(); ++i)
-    if (in.times()[i] > t0) {
-      times.push_back(in.times()[i] - t0);
-      vel.push_back(in.velocities()[i]);
-    }
-  return coupling::InletSchedule(times, vel, coupling::InletSchedule::Profile::step);
-}
 
 void read_plug(const fs::path& path, double t_max, Driven& d) {
   std::ifstream in(path);
@@ -938,17 +931,19 @@ json analyse_curve(const CaseSpec& spec, const Driven& d, const std::string& clo
   // record's u_mf(eps0)); the re-packed bed's: eps0 plus the change of the bed-height voidage
   // (eps_bed) from the first sample to the mean over the falling packed levels (each measure
   // places the surface its own way; a change between two packed states cancels the offset).
+  const theory::ParticleBed bed_up(m, closure, d.eps0);
+  const double umf_up = bed_up.u_mf();
   double eps_fall = 0;
   int n_fall = 0;
   for (const auto& L : levels)
-    if (!L.up && L.U > 0 && L.U <= spec.packed_max * theory::ParticleBed(m, closure, d.eps0).u_mf()) {
+    if (!L.up && L.U > 0 && L.U <= spec.packed_max * umf_up) {
       eps_fall += L.eps_bed;
       ++n_fall;
     }
   const double eps_up = d.eps0;
   const double eps_down = n_fall ? d.eps0 + (eps_fall / n_fall - d.rows.front().eps_bed) : eps_up;
-  const theory::ParticleBed bed_up(m, closure, eps_up), bed_down(m, closure, eps_down);
-  const double umf_up = bed_up.u_mf(), umf_down = bed_down.u_mf();
+  const theory::ParticleBed bed_down(m, closure, eps_down);
+  const double umf_down = bed_down.u_mf();
   // Levels are packed or fluidized by their design fraction of u_mf(eps0) on both branches.
   auto reading = [&](const theory::ParticleBed& bed, bool up) {
     return read_curve(levels, up, W, spec.packed_max * umf_up * (1 + 1e-9),
