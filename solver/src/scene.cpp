@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,8 @@ std::vector<Param> build_table() {
            "front and back walls one depth apart"),
       number("particles.E", "Pa", 1e8, 0, 1e12, "particle Young's modulus", false, true),
       number("particles.nu", "-", 0.25, 0, 0.5, "particle Poisson ratio", true, false),
+      flag("particles.frozen", false,
+           "hold the particles fixed after packing (fixed-bed runs: the fluid moves alone)"),
       number("packing.ke_ratio", "-", 1e-4, 0, 1,
              "settled when the mean kinetic energy per particle < ke_ratio m g d", false, true),
       number("packing.max_time", "s", 5.0, 0, 1e3, "settling time limit", false, true),
@@ -70,13 +73,26 @@ std::vector<Param> build_table() {
       flag("packing.allow_unsettled", false,
            "carry on when settling reaches packing.max_time before the bed is at rest (a dilute "
            "start, a resume that loads its particles); false: that is an error"),
-      flag("particles.frozen", false,
-           "hold the particles fixed after packing (fixed-bed runs: the fluid moves alone)"),
+  };
+  const auto add_dem_rows = [&t](bool box) {
+    for (const auto& spec : dem::dem_param_specs()) {
+      const std::string key = dem_scene_key(spec.key);
+      if (key.empty() || (key.rfind("box.", 0) == 0) != box) continue;
+      t.push_back(number(key, std::string(spec.unit), spec.default_value, spec.min, spec.max,
+                         std::string(spec.doc), spec.min_inclusive, spec.max_inclusive));
+    }
+  };
+  add_dem_rows(true);
+  for (auto& row : std::vector<Param>{
       flag("box.periodic_x", false, "periodic across the width instead of side walls"),
       flag("box.top_grid", true, "porous top grid at the box top: stops particles, not fluid"),
       flag("dem.allow_unstable_dt", false,
            "start even when dem.dt exceeds the packed bed's contact stability limit; the run "
            "still stops where its contacts exceed the limit (stability studies)"),
+       })
+    t.push_back(std::move(row));
+  add_dem_rows(false);
+  for (auto& row : std::vector<Param>{
       flag("fluid.enabled", true, "couple the fluid; false runs the DEM alone"),
       integer("fluid.nx", 36, 1, 4096, "fluid cells across the width (1: a 1D column)"),
       integer("fluid.ny", 100, 1, 65536, "fluid cells along the height"),
@@ -112,13 +128,15 @@ std::vector<Param> build_table() {
              true, true),
       number("run.progress_interval", "s", 5.0, 0, 1e6, "wall-clock seconds between progress lines",
              false, true),
+      number("run.checkpoint_interval", "s", 600, 0, 1e6,
+             "wall-clock seconds between checkpoints of a run with --out (DIR/checkpoint/, "
+             "`run --resume DIR`); one is always written at the end; 0: only at the end",
+             true, true),
       integer("run.threads", 0, 0, 1024,
               "threads for the particle loops; 0: automatic (the free cores at the start, one "
               "below 4096 particles, where threads cost more than they save); --threads sets it"),
-  };
-  for (const auto& s : dem::dem_param_specs())
-    t.push_back(number("dem." + std::string(s.key), std::string(s.unit), s.default_value, s.min,
-                       s.max, std::string(s.doc), s.min_inclusive, s.max_inclusive));
+       })
+    t.push_back(std::move(row));
   return t;
 }
 
@@ -145,13 +163,20 @@ std::string range_text(const Param& p) {
          (p.max_inclusive ? "]" : ")");
 }
 
+/// The shortest text that reads back as exactly x (to_toml round-trips bitwise).
+std::string exact(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
 std::string value_text(const Value& v) {
-  if (auto d = std::get_if<double>(&v)) return fmt(*d);
+  if (auto d = std::get_if<double>(&v)) return exact(*d);
   if (auto b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (auto s = std::get_if<std::string>(&v)) return "\"" + *s + "\"";
   const auto& a = std::get<std::vector<double>>(v);
   std::string s = "[";
-  for (std::size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + fmt(a[i]);
+  for (std::size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + exact(a[i]);
   return s + "]";
 }
 
@@ -169,8 +194,28 @@ std::filesystem::path scene_dir() { return FLUIDBED_SCENE_DIR; }
 
 }  // namespace
 
+std::string dem_scene_key(std::string_view spec_key) {
+  // Gravity acts on the fluid (hydrostatics), the buoyancy during packing, the diagnostics and
+  // the PBM as well as on the DEM; all of them use theory::g, so it is not a scene key.
+  if (spec_key == "gravity") return "";
+  if (spec_key.rfind("box_", 0) == 0) return "box." + std::string(spec_key.substr(4));
+  return "dem." + std::string(spec_key);
+}
+
 const std::vector<Param>& params() {
-  static const std::vector<Param> table = build_table();
+  static const std::vector<Param> table = [] {
+    auto t = build_table();
+    std::vector<std::string> seen;  // each section once, in one block (to_toml relies on it)
+    for (const auto& p : t) {
+      const std::string sec = p.key.substr(0, p.key.find('.'));
+      if (seen.empty() || seen.back() != sec) {
+        if (std::find(seen.begin(), seen.end(), sec) != seen.end())
+          throw std::logic_error("scene table: section [" + sec + "] is split (at " + p.key + ")");
+        seen.push_back(sec);
+      }
+    }
+    return t;
+  }();
   return table;
 }
 
@@ -362,6 +407,10 @@ const std::vector<double>& Scene::numbers(const std::string& key) const {
   return std::get<std::vector<double>>(values_.at(param(key).key));
 }
 
+std::string Scene::value_text(const std::string& key) const {
+  return fluidbed::scene::value_text(values_.at(param(key).key));
+}
+
 std::string Scene::to_toml() const {
   std::string out, section;
   for (const auto& p : params()) {
@@ -370,7 +419,7 @@ std::string Scene::to_toml() const {
       out += (section.empty() ? "" : "\n") + std::string("[") + sec + "]\n";
       section = sec;
     }
-    out += p.key.substr(p.key.find('.') + 1) + " = " + value_text(values_.at(p.key)) + "\n";
+    out += p.key.substr(p.key.find('.') + 1) + " = " + fluidbed::scene::value_text(values_.at(p.key)) + "\n";
   }
   return out;
 }
@@ -391,7 +440,7 @@ std::string reference_markdown() {
       section = sec;
     }
     out += "| `" + p.key.substr(p.key.find('.') + 1) + "` | " + type_name(p.type) + " | " +
-           p.unit + " | `" + value_text(p.default_value) + "` | " + range_text(p) + " | " + p.doc +
+           p.unit + " | `" + fluidbed::scene::value_text(p.default_value) + "` | " + range_text(p) + " | " + p.doc +
            " |\n";
   }
   return out;

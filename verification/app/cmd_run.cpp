@@ -5,7 +5,11 @@
 #include "fluidbed/solver/coupled_run.hpp"
 #include "fluidbed/solver/scene.hpp"
 
+#include "fluidbed/theory/format.hpp"
+#include "fluidbed/theory/range_error.hpp"
+
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -24,13 +28,52 @@ struct RunOptions {
   bool quiet = false;
   std::optional<int> threads;
   std::string from;
+  std::string resume;
 };
 
+int resume_run(const RunOptions& o) {
+  // DIR's own scene, exactly what ran there; only run.* keys may change.
+  if (!o.scene.empty() || !o.from.empty() || !o.out.empty())
+    throw std::invalid_argument("--resume " + o.resume +
+                                ": give no scene, --from or --out; the run goes on in its folder "
+                                "with the scene it ran (" + o.resume + "/scene.toml)");
+  const std::string scene_file = o.resume + "/scene.toml";
+  if (!std::filesystem::exists(scene_file))
+    throw std::invalid_argument("--resume " + o.resume + ": not a run folder (no scene.toml)");
+  scene::Scene s = scene::Scene::from_file(scene_file);
+  const double reached = s.number("run.duration");
+  for (const auto& a : o.sets) {
+    if (a.rfind("run.", 0) != 0)
+      throw std::invalid_argument("--resume: --set " + a +
+                                  ": only run.* keys may change on a resume (the physics is the "
+                                  "checkpoint's)");
+    s.set(a);
+  }
+  if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
+  if (!o.duration || !(*o.duration > reached))
+    throw std::invalid_argument(
+        "--resume " + o.resume + ": --duration is the end time of the extended run; it must "
+        "exceed the time the run reached, " + theory::format_number(reached) + " s (got " +
+        (o.duration ? theory::format_number(*o.duration) : std::string("none")) + ")");
+  theory::require_in_range("--duration", *o.duration, reached, 1e6, "s");
+  CoupledRun run(s, !o.quiet, o.resume);
+  run.load_checkpoint(o.resume);
+  if (!o.quiet)
+    std::printf("[resume] %s at t = %.6g s, extending to %.6g s\n", o.resume.c_str(), run.time(),
+                *o.duration);
+  run.run_until(*o.duration, o.resume);
+  return 0;
+}
+
 int run_scene(const RunOptions& o) {
+  if (!o.resume.empty()) return resume_run(o);
+  if (o.scene.empty())
+    throw std::invalid_argument("run: give a scene (a shipped name or a .toml file) or --resume DIR");
   scene::Scene s = scene::Scene::named(o.scene);
   for (const auto& a : o.sets) s.set(a);
   if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
   const double duration = o.duration ? *o.duration : s.number("run.duration");
+  theory::require_in_range("--duration", duration, 0.0, 1e6, "s");
   CoupledRun run(s, !o.quiet, o.from);
   run.run(duration, o.out);
   return 0;
@@ -66,10 +109,14 @@ Subcommand run_command() {
   return {"run", "Coupled DEM-CFD run of a scene (shipped name or .toml file)",
           [](CLI::App& sub) -> std::function<int()> {
             auto o = std::make_shared<RunOptions>();
-            sub.add_option("scene", o->scene, "scene name (fluidbed scene) or path to a .toml")
-                ->required();
+            sub.add_option("scene", o->scene, "scene name (fluidbed scene) or path to a .toml");
             sub.add_option("--out", o->out, "output folder (time series, VTK, summary.json)");
-            sub.add_option("--duration", o->duration, "simulated time [s] (default run.duration)");
+            sub.add_option("--duration", o->duration,
+                           "simulated time [s] (default run.duration); with --resume, the end "
+                           "time of the extended run");
+            sub.add_option("--resume", o->resume,
+                           "extend the run in folder DIR from its checkpoint (DIR/checkpoint/) "
+                           "to --duration; bitwise the uninterrupted run");
             sub.add_option("--set", o->sets, "override a scene key: --set fluid.nx=18 (repeatable)");
             sub.add_flag("--quiet", o->quiet, "no progress lines");
             sub.add_option("--from", o->from,

@@ -16,12 +16,12 @@ SCENE = """[particles]
 count = 120
 E = 1e7
 [box]
+width = 2e-3
+height = 0.01
 periodic_x = true
 [dem]
 dt = 5e-6
 E_wall = 1e7
-box_width = 2e-3
-box_height = 0.01
 [packing]
 lattice_fill = 0.5
 random_speed = 0.01

@@ -37,7 +37,7 @@ expect_error(["run", "water-glass", "--set", "dem.dt=0.5"], "dem.dt = 0.5", "(0,
 expect_error(["run", "no-such-scene"], "no-such-scene", "water-glass")
 
 expect_error(["run", "SCENE"], "the scene sets no key", "fluidbed scene --print", toml="")
-expect_error(["run", "water-glass", "--set", "dem.box_width=1e-9"], "dem.box_width = 1e-09",
+expect_error(["run", "water-glass", "--set", "box.width=1e-9"], "box.width = 1e-09",
              "[material.d = 0.0002, 10]")
 expect_error(["rnu", "water-glass"], "'rnu' is not a subcommand", "did you mean 'run'?")
 expect_error(["frobnicate"], "'frobnicate' is not a subcommand", "subcommands: ")

@@ -2,6 +2,7 @@
 #include "fluidbed/solver/cfd/fluid.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -197,6 +198,23 @@ void FluidSolver::compute_face_voidage(std::span<const double> eps, std::vector<
       else e = half * (eps[cell(i, j - 1)] + eps[cell(i, j)]);
       eps_fy[yface(i, j)] = std::max(e, face_voidage_floor);
     }
+}
+
+void FluidSolver::restore(const State& s) {
+  for (const auto& [name, have, want] :
+       {std::tuple<const char*, std::size_t, std::size_t>{"u", s.u.size(), u_.size()},
+        {"v", s.v.size(), v_.size()},
+        {"p", s.p.size(), p_.size()},
+        {"eps", s.eps.size(), eps_.size()}})
+    if (have != want)
+      throw std::invalid_argument("fluid: restore: field " + std::string(name) + " has " +
+                                  std::to_string(have) + " values, this grid needs " +
+                                  std::to_string(want));
+  u_ = s.u;
+  v_ = s.v;
+  p_ = s.p;
+  eps_ = s.eps;
+  step_count_ = s.step;
 }
 
 void FluidSolver::initialise_hydrostatic(std::span<const double> eps, double U_inlet) {

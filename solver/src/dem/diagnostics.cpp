@@ -1,5 +1,6 @@
 // DemSystem diagnostics (energies, contact statistics) and the binary checkpoint.
 #include "fluidbed/solver/dem/system.hpp"
+#include "fluidbed/solver/binary_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -99,53 +100,8 @@ DemSystem::ContactStats DemSystem::contact_stats() const {
 
 namespace {
 
-class Writer {
- public:
-  explicit Writer(const std::string& path) : out_(path, std::ios::binary) {
-    if (!out_) throw std::runtime_error("dem: checkpoint: cannot open '" + path + "' for writing");
-  }
-  template <class T>
-  void pod(const T& v) {
-    out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  template <class T>
-  void vec(const std::vector<T>& v) {
-    pod(static_cast<std::uint64_t>(v.size()));
-    out_.write(reinterpret_cast<const char*>(v.data()),
-               static_cast<std::streamsize>(v.size() * sizeof(T)));
-  }
-  void finish(const std::string& path) {
-    out_.flush();
-    if (!out_) throw std::runtime_error("dem: checkpoint: write to '" + path + "' failed");
-  }
-
- private:
-  std::ofstream out_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& path) : in_(path, std::ios::binary), path_(path) {
-    if (!in_) throw std::runtime_error("dem: checkpoint: cannot open '" + path + "'");
-  }
-  template <class T>
-  void pod(T& v) {
-    in_.read(reinterpret_cast<char*>(&v), sizeof(T));
-    if (!in_) throw std::runtime_error("dem: checkpoint: '" + path_ + "' is truncated");
-  }
-  template <class T>
-  void vec(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    pod(n);
-    v.resize(n);
-    in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-    if (!in_) throw std::runtime_error("dem: checkpoint: '" + path_ + "' is truncated");
-  }
-
- private:
-  std::ifstream in_;
-  std::string path_;
-};
+using Writer = io::BinaryWriter;
+using Reader = io::BinaryReader;
 
 template <class IO, class P, class L>
 void visit_state(IO& io, P& p, L& nl) {
@@ -175,7 +131,7 @@ void DemSystem::save_checkpoint(const std::string& path) const {
   w.pod(flags);
   visit_state(w, p_, nl_);
   w.vec(whx_), w.vec(why_), w.vec(whz_);
-  w.finish(path);
+  w.finish();
 }
 
 void DemSystem::load_checkpoint(const std::string& path) {

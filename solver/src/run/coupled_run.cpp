@@ -1,5 +1,6 @@
 #include "fluidbed/solver/coupled_run.hpp"
 #include "fluidbed/solver/parallel.hpp"
+#include "fluidbed/solver/binary_io.hpp"
 
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/format.hpp"
@@ -11,9 +12,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -65,7 +69,8 @@ std::string num(double x) { return theory::format_number(x, 6); }
 dem::DemConfig dem_config(const scene::Scene& s, const theory::Material& m) {
   dem::DemConfig c;
   for (const auto& spec : dem::dem_param_specs())
-    c.*(spec.member) = s.number("dem." + std::string(spec.key));
+    if (const std::string key = scene::dem_scene_key(spec.key); !key.empty())
+      c.*(spec.member) = s.number(key);
   c.mode = s.text("particles.mode") == "planar" ? dem::Mode::planar : dem::Mode::full3d;
   c.periodic_x = s.flag("box.periodic_x");
   c.top_grid = s.flag("box.top_grid");
@@ -111,14 +116,14 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     parallel::set_max_threads(static_cast<int>(threads));
   const dem::DemConfig cfg = dem_config(scene_, material_);
   dem::validate(cfg);
-  for (const auto& [key, extent] : {std::pair<const char*, double>{"dem.box_width", cfg.box_width},
-                                    {"dem.box_height", cfg.box_height}})
+  for (const auto& [key, extent] : {std::pair<const char*, double>{"box.width", cfg.box_width},
+                                    {"box.height", cfg.box_height}})
     if (extent < material_.d)
       throw std::invalid_argument(std::string(key) + " = " + num(extent) +
                                   " m is outside the allowed range [material.d = " +
                                   num(material_.d) + ", 10] m: the box must hold one particle");
   if (cfg.box_depth < material_.d)
-    throw std::invalid_argument("dem.box_depth = " + num(cfg.box_depth) +
+    throw std::invalid_argument("box.depth = " + num(cfg.box_depth) +
                                 " m is outside the allowed range [material.d = " +
                                 num(material_.d) + ", 10] m: the bed must hold one particle");
   const double floor = scene_.number("fluid.eps_floor"), ceiling = scene_.number("fluid.eps_ceiling");
@@ -551,6 +556,18 @@ Sample CoupledRun::sample() const {
   s.eps_bed = s.bed_height > 0 ? 1.0 - solid / (area * s.bed_height) : 1.0;
   s.kinetic_energy = ke;
   s.bed_weight_per_area = solid * (material_.rho_p - material_.rho_f) * theory::g / area;
+  {
+    // The highest round(W / d) particle tops: one layer's worth across the width.
+    std::vector<double> top(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) top[i] = p.y[i] + p.radius[i];
+    const std::size_t m = std::min(
+        top.size(), static_cast<std::size_t>(std::max(1.0, std::round(cells_.width / material_.d))));
+    if (m > 0) {
+      std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(m - 1), top.end(),
+                       std::greater<double>());
+      for (std::size_t i = 0; i < m; ++i) s.top_particles_height += top[i] / double(m);
+    }
+  }
   // Spread of the cell voidage over the rows wholly below the surface.
   const int rows = std::max(1, static_cast<int>(std::floor(s.bed_height / cells_.dy())) - 1);
   double sum = 0, sum2 = 0;
@@ -609,13 +626,287 @@ void CoupledRun::write_vtk(const std::string& dir, int index) const {
   for (std::size_t c = 0; c < eps_.size(); ++c) f << ux_[c] << ' ' << uy_[c] << " 0\n";
 }
 
+namespace {
+
+/// The columns of timeseries.csv, in order: name, unit, meaning and the Sample field. The
+/// reference (docs/output.md) is generated from this table (`fluidbed run --columns`).
+const std::vector<SampleColumn>& columns_table() {
+  static const std::vector<SampleColumn> table{
+      {"t", "s", "run time: simulated time since the end of packing",
+       [](const Sample& s) { return s.t; }},
+      {"U_in", "m/s", "superficial inlet velocity", [](const Sample& s) { return s.U_in; }},
+      {"bed_height", "m",
+       "bed surface: where the solid fraction on rows d/4 high falls to half the packed bed's",
+       [](const Sample& s) { return s.bed_height; }},
+      {"eps_bed", "-", "mean voidage below the surface: 1 - V_solid / (W D bed_height)",
+       [](const Sample& s) { return s.eps_bed; }},
+      {"eps_std", "-", "standard deviation of the cell voidage on the rows below the surface",
+       [](const Sample& s) { return s.eps_std; }},
+      {"pressure_drop", "Pa",
+       "inlet face minus outlet face, hydrostatic rho_f g H_box removed",
+       [](const Sample& s) { return s.pressure_drop; }},
+      {"bed_weight_per_area", "Pa", "buoyant bed weight N (rho_p - rho_f) g V_p / (W D)",
+       [](const Sample& s) { return s.bed_weight_per_area; }},
+      {"top_particles_height", "m",
+       "mean top (y + R) of the highest W/d particles: a second surface measure",
+       [](const Sample& s) { return s.top_particles_height; }},
+      {"kinetic_energy", "J", "particles, translational and rotational",
+       [](const Sample& s) { return s.kinetic_energy; }},
+      {"mass_balance", "-", "fluid-mass residual of the last fluid step, relative",
+       [](const Sample& s) { return s.mass_balance; }},
+      {"momentum_balance", "-",
+       "|drag on the particles - drag lost by the fluid| / |drag|, last fluid step",
+       [](const Sample& s) { return s.momentum_balance; }},
+      {"drag_on_particles_y", "N", "vertical drag on all particles, last fluid step",
+       [](const Sample& s) { return s.drag_on_particles_y; }},
+      {"max_Re", "-", "largest particle Reynolds number, last fluid step",
+       [](const Sample& s) { return s.max_Re; }},
+      {"cg_iterations", "-", "pressure-solver iterations of the last fluid step (0: direct)",
+       [](const Sample& s) { return double(s.cg_iterations); }},
+      {"cg_residual", "-", "relative residual of the last pressure solve",
+       [](const Sample& s) { return s.cg_residual; }},
+  };
+  return table;
+}
+
+constexpr const char* checkpoint_folder = "checkpoint";
+constexpr char run_checkpoint_magic[8] = {'F', 'B', 'R', 'U', 'N', '0', '0', '1'};
+
+/// Keeps the header and the first `rows` rows of a CSV file (a resumed run drops what a
+/// killed run wrote after its checkpoint).
+void truncate_rows(const std::string& path, std::int64_t rows) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("resume: " + path + " is missing");
+  std::string kept, line;
+  for (std::int64_t n = -1; n < rows && std::getline(in, line); ++n) kept += line + '\n';
+  in.close();
+  std::ofstream(path) << kept;
+}
+
+}  // namespace
+
+const std::vector<SampleColumn>& sample_columns() { return columns_table(); }
+
+std::string sample_columns_markdown() {
+  std::string out = "| column | unit | meaning |\n|---|---|---|\n";
+  for (const auto& c : sample_columns())
+    out += std::string("| `") + c.name + "` | " + c.unit + " | " + c.meaning + " |\n";
+  return out;
+}
+
+void write_timeseries_header(std::ostream& out) {
+  for (std::size_t k = 0; k < sample_columns().size(); ++k)
+    out << (k ? "," : "") << sample_columns()[k].name;
+  out << '\n';
+}
+
+void write_timeseries_row(std::ostream& out, const Sample& s) {
+  for (std::size_t k = 0; k < sample_columns().size(); ++k)
+    out << (k ? "," : "") << sample_columns()[k].get(s);
+  out << '\n';
+}
+
+namespace {
+
+/// Reads or writes the run's state in one order (save and load cannot drift apart).
+template <class IO, class Run>
+void visit_run_state(IO& io, Run& r) {
+  io.pod(r.t), io.pod(r.interval), io.pod(r.nominal_interval), io.pod(r.adaptive),
+      io.pod(r.fluid_steps_dt), io.pod(r.surface_phi_ref), io.pod(r.last_phi_ref);
+  io.vec(r.eps), io.vec(r.eps_old);
+  io.pod(r.last_fluid), io.pod(r.last_momentum_balance), io.pod(r.last_drag_y),
+      io.pod(r.last_max_Re);
+  io.vec(r.inlet_times), io.vec(r.inlet_velocities), io.pod(r.inlet_profile);
+  io.pod(r.has_fluid);
+  io.vec(r.fluid.u), io.vec(r.fluid.v), io.vec(r.fluid.p), io.vec(r.fluid.eps),
+      io.pod(r.fluid.step);
+  auto& m = r.summary;
+  io.pod(m.dem_steps), io.pod(m.fluid_steps), io.pod(m.coupling_interval),
+      io.pod(m.coupling_interval_min), io.pod(m.coupling_interval_changes), io.pod(m.dt_dem),
+      io.pod(m.dt_cfd), io.pod(m.relaxation_time), io.pod(m.max_cfl),
+      io.pod(m.max_explicit_stability), io.pod(m.max_mass_balance),
+      io.pod(m.max_momentum_balance), io.pod(m.wall_seconds), io.pod(m.fluid_seconds),
+      io.pod(m.ns_per_particle_step), io.pod(m.limited_cells_max), io.pod(m.min_relaxation_time);
+  io.pod(r.clock_active), io.pod(r.next_out), io.pod(r.next_snap), io.pod(r.snapshot),
+      io.pod(r.csv_rows), io.vec(r.snapshot_times);
+}
+
+/// Everything of a CoupledRun that a checkpoint holds besides the DEM.
+struct RunState {
+  double t = 0;
+  std::int32_t interval = 1, nominal_interval = 1;
+  std::uint8_t adaptive = 0;
+  double fluid_steps_dt = 0, surface_phi_ref = 0, last_phi_ref = 0;
+  std::vector<double> eps, eps_old;
+  cfd::FluidStepReport last_fluid{};
+  double last_momentum_balance = 0, last_drag_y = 0, last_max_Re = 0;
+  std::vector<double> inlet_times, inlet_velocities;
+  std::int32_t inlet_profile = 0;
+  std::uint8_t has_fluid = 0;
+  cfd::FluidSolver::State fluid;
+  RunSummary summary;
+  std::uint8_t clock_active = 0;
+  double next_out = 0, next_snap = 0;
+  std::int32_t snapshot = 0;
+  std::int64_t csv_rows = 0;
+  std::vector<double> snapshot_times;
+};
+static_assert(std::is_trivially_copyable_v<cfd::FluidStepReport>);
+
+}  // namespace
+
+void CoupledRun::save_checkpoint(const std::string& dir) const {
+  namespace fs = std::filesystem;
+  const fs::path final_dir = fs::path(dir) / checkpoint_folder;
+  const fs::path tmp = fs::path(dir) / (std::string(checkpoint_folder) + ".tmp");
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  dem_->save_checkpoint((tmp / "dem.ckpt").string());
+  RunState r;
+  r.t = t_;
+  r.interval = interval_;
+  r.nominal_interval = nominal_interval_;
+  r.adaptive = adaptive_interval_;
+  r.fluid_steps_dt = fluid_steps_dt_;
+  r.surface_phi_ref = surface_phi_ref_;
+  r.last_phi_ref = last_phi_ref_;
+  r.eps = eps_;
+  r.eps_old = eps_old_;
+  r.last_fluid = last_fluid_;
+  r.last_momentum_balance = last_momentum_balance_;
+  r.last_drag_y = last_drag_y_;
+  r.last_max_Re = last_max_Re_;
+  if (inlet_) {
+    r.inlet_times = inlet_->times();
+    r.inlet_velocities = inlet_->velocities();
+    r.inlet_profile = static_cast<std::int32_t>(inlet_->profile());
+  }
+  r.has_fluid = fluid_ != nullptr;
+  if (fluid_) r.fluid = fluid_->state();
+  r.summary = summary_;
+  r.clock_active = clock_.active;
+  r.next_out = clock_.next_out;
+  r.next_snap = clock_.next_snap;
+  r.snapshot = clock_.snapshot;
+  r.csv_rows = clock_.csv_rows;
+  r.snapshot_times = clock_.snapshot_times;
+  {
+    io::BinaryWriter w((tmp / "run.ckpt").string());
+    for (char c : run_checkpoint_magic) w.pod(c);
+    w.text(scene_.to_toml());
+    visit_run_state(w, r);
+    w.finish();
+  }
+  nlohmann::json info{{"t", t_},
+                      {"dem_steps", summary_.dem_steps},
+                      {"fluid_steps", summary_.fluid_steps},
+                      {"coupling_interval", interval_},
+                      {"commit", FLUIDBED_COMMIT},
+                      {"files", {"dem.ckpt", "run.ckpt"}}};
+  std::ofstream(tmp / "checkpoint.json") << info.dump(2) << '\n';
+  fs::remove_all(final_dir);
+  fs::rename(tmp, final_dir);
+}
+
+void CoupledRun::load_checkpoint(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path from = fs::path(dir) / checkpoint_folder;
+  if (!fs::exists(from / "run.ckpt") || !fs::exists(from / "dem.ckpt"))
+    throw std::invalid_argument("--resume " + dir + ": no checkpoint there (" +
+                                (from / "run.ckpt").string() + "; a run with --out writes one "
+                                "at its end and every run.checkpoint_interval s)");
+  io::BinaryReader in((from / "run.ckpt").string());
+  char magic[sizeof run_checkpoint_magic];
+  for (char& c : magic) in.pod(c);
+  if (std::memcmp(magic, run_checkpoint_magic, sizeof magic) != 0)
+    throw std::invalid_argument(in.path() + " is not a fluidbed run checkpoint");
+  std::string scene_text;
+  in.text(scene_text);
+  const scene::Scene saved = scene::Scene::from_toml(scene_text, in.path());
+  for (const auto& p : scene::params()) {
+    if (p.key.rfind("run.", 0) == 0) continue;  // output and wall-clock settings may change
+    const std::string a = saved.value_text(p.key), b = scene_.value_text(p.key);
+    if (a != b)
+      throw std::invalid_argument("--resume " + dir + ": " + p.key + " = " + b +
+                                  " here, but the checkpoint ran with " + p.key + " = " + a +
+                                  "; only run.* keys may change on a resume");
+  }
+  RunState r;
+  visit_run_state(in, r);
+  if (r.eps.size() != eps_.size() || bool(r.has_fluid) != (fluid_ != nullptr))
+    throw std::invalid_argument(in.path() + ": written for another grid or fluid setting");
+  dem_->load_checkpoint((from / "dem.ckpt").string());
+  t_ = r.t;
+  interval_ = r.interval;
+  nominal_interval_ = r.nominal_interval;
+  adaptive_interval_ = r.adaptive != 0;
+  fluid_steps_dt_ = r.fluid_steps_dt;
+  surface_phi_ref_ = r.surface_phi_ref;
+  last_phi_ref_ = r.last_phi_ref;
+  eps_ = r.eps;
+  eps_old_ = r.eps_old;
+  last_fluid_ = r.last_fluid;
+  last_momentum_balance_ = r.last_momentum_balance;
+  last_drag_y_ = r.last_drag_y;
+  last_max_Re_ = r.last_max_Re;
+  if (fluid_) {
+    inlet_.emplace(r.inlet_times, r.inlet_velocities,
+                   static_cast<coupling::InletSchedule::Profile>(r.inlet_profile));
+    fluid_->restore(r.fluid);
+    refresh_cell_fields();
+    weights_->update(dem_->particles().x, dem_->particles().y, dem_->particles().radius);
+  }
+  const std::string name = summary_.scene;
+  summary_ = r.summary;
+  summary_.scene = name;
+  clock_ = {};
+  clock_.active = r.clock_active != 0;
+  clock_.dir = dir;
+  clock_.next_out = r.next_out;
+  clock_.next_snap = r.next_snap;
+  clock_.snapshot = r.snapshot;
+  clock_.csv_rows = r.csv_rows;
+  clock_.snapshot_times = r.snapshot_times;
+}
+
+void CoupledRun::write_series(const std::string& dir, bool with_final) const {
+  for (const char* kind : {"particles", "fluid"}) {
+    if (std::string(kind) == "fluid" && !fluid_) continue;
+    std::ofstream f(dir + "/" + kind + ".pvd");
+    f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+    char name[64];
+    auto entry = [&](int index, double t) {
+      std::snprintf(name, sizeof name, "%s_%05d.vtk", kind, index);
+      f << "  <DataSet timestep=\"" << num(t) << "\" file=\"" << name << "\"/>\n";
+    };
+    for (std::size_t k = 0; k < clock_.snapshot_times.size(); ++k)
+      entry(static_cast<int>(k), clock_.snapshot_times[k]);
+    if (with_final) entry(clock_.snapshot, final_snapshot_time_);
+    f << "</Collection>\n</VTKFile>\n";
+  }
+}
+
 void CoupledRun::run(double duration, const std::string& out_dir) {
   theory::require_in_range("run.duration", duration, 0.0, 1e6, "s");
+  run_until(t_ + duration, out_dir);
+}
+
+void CoupledRun::run_until(double t_end, const std::string& out_dir) {
+  theory::require_in_range("run.duration", t_end, t_, 1e6, "s");
   const bool output = !out_dir.empty();
+  const double dt_out = scene_.number("run.output_interval");
+  const double dt_snap = scene_.number("run.snapshot_interval");
+  const double progress_every = scene_.number("run.progress_interval");
+  const double checkpoint_every = scene_.number("run.checkpoint_interval");
+  const bool continuing = output && clock_.active && clock_.dir == out_dir;
+  std::ofstream csv;
   if (output) {
     std::filesystem::create_directories(out_dir);
-    std::ofstream(out_dir + "/scene.toml") << scene_.to_toml();
-    if (t_ == 0 && summary_.dem_steps == 0) {  // the packed bed, for `run --from`
+    // What runs: the scene with run.duration the run's end time (--duration, a resume).
+    scene::Scene ran = scene_;
+    ran.set_value("run.duration", t_end, "run");
+    std::ofstream(out_dir + "/scene.toml") << ran.to_toml();
+    if (t_ == 0 && summary_.dem_steps == 0 && !continuing) {  // the packed bed, for `run --from`
       dem_->save_checkpoint(out_dir + "/" + packed_checkpoint);
       nlohmann::json rec{{"keys", packing_keys(scene_)},
                          {"commit", FLUIDBED_COMMIT},
@@ -629,47 +920,61 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
                                       {"steps", packing_.steps}}}};
       std::ofstream(out_dir + "/" + packed_record) << rec.dump(2) << '\n';
     }
-  }
-  const double t_end = t_ + duration;
-  const double dt_out = scene_.number("run.output_interval");
-  const double dt_snap = scene_.number("run.snapshot_interval");
-  const double progress_every = scene_.number("run.progress_interval");
-  std::ofstream csv;
-  if (output) {
-    csv.open(out_dir + "/timeseries.csv");
-    csv << "t,U_in,bed_height,eps_bed,eps_std,pressure_drop,bed_weight_per_area,kinetic_energy,"
-           "mass_balance,momentum_balance,drag_on_particles_y,max_Re,cg_iterations,cg_residual\n";
+    const std::string csv_path = out_dir + "/timeseries.csv";
+    if (continuing) {
+      truncate_rows(csv_path, clock_.csv_rows);
+      csv.open(csv_path, std::ios::app);
+    } else {
+      csv.open(csv_path);
+      write_timeseries_header(csv);
+    }
     csv.precision(10);
   }
   auto record = [&] {
     const Sample s = sample();
     samples_.push_back(s);
-    if (output)
-      csv << s.t << ',' << s.U_in << ',' << s.bed_height << ',' << s.eps_bed << ',' << s.eps_std
-          << ',' << s.pressure_drop << ',' << s.bed_weight_per_area << ',' << s.kinetic_energy
-          << ',' << s.mass_balance << ',' << s.momentum_balance << ',' << s.drag_on_particles_y
-          << ',' << s.max_Re << ',' << s.cg_iterations << ',' << s.cg_residual << '\n';
+    if (output) {
+      write_timeseries_row(csv, s);
+      ++clock_.csv_rows;
+    }
   };
-  int snapshot = 0;
-  if (output) write_vtk(out_dir, snapshot++);
-  record();
-  double next_out = t_ + dt_out, next_snap = t_ + dt_snap;
+  auto snapshot = [&] {
+    write_vtk(out_dir, clock_.snapshot++);
+    clock_.snapshot_times.push_back(t_);
+  };
+  if (!continuing) {
+    clock_ = {};
+    clock_.active = output;
+    clock_.dir = out_dir;
+    clock_.next_out = t_ + dt_out;
+    clock_.next_snap = t_ + dt_snap;
+    if (output) snapshot();
+    record();
+  }
   const auto t0 = Clock::now();
-  double next_progress = progress_every;
+  double next_progress = progress_every, next_checkpoint = checkpoint_every;
   const std::int64_t steps0 = summary_.dem_steps;
+  const double t_start = t_;
+  const double wall0 = summary_.wall_seconds;
   while (t_ + 0.5 * dt_cfd() < t_end) {
     interval_step();
-    if (t_ + 0.5 * dt_cfd() >= next_out) {
+    if (t_ + 0.5 * dt_cfd() >= clock_.next_out) {
       record();
-      next_out += dt_out;
+      clock_.next_out += dt_out;
     }
-    if (output && dt_snap > 0 && t_ + 0.5 * dt_cfd() >= next_snap) {
-      write_vtk(out_dir, snapshot++);
-      next_snap += dt_snap;
+    if (output && dt_snap > 0 && t_ + 0.5 * dt_cfd() >= clock_.next_snap) {
+      snapshot();
+      clock_.next_snap += dt_snap;
     }
     const double wall = seconds_since(t0);
+    if (output && checkpoint_every > 0 && wall >= next_checkpoint) {
+      csv.flush();
+      summary_.wall_seconds = wall0 + wall;
+      save_checkpoint(out_dir);
+      next_checkpoint = wall + checkpoint_every;
+    }
     if (verbose_ && wall >= next_progress) {
-      const double done = (t_ - (t_end - duration)) / duration;
+      const double done = (t_ - t_start) / std::max(t_end - t_start, 1e-300);
       const double ns = wall * 1e9 / (double(dem_->size()) * double(summary_.dem_steps - steps0));
       std::printf("[progress] t = %.4f / %.4f s, %.1f s wall, %.1f ns/particle-step, "
                   "%.1f s left\n", t_, t_end, wall, ns, wall * (1.0 - done) / std::max(done, 1e-9));
@@ -677,12 +982,17 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
       next_progress += progress_every;
     }
   }
-  summary_.wall_seconds += seconds_since(t0);
+  summary_.wall_seconds = wall0 + seconds_since(t0);
   const std::int64_t steps = summary_.dem_steps - steps0;
   if (steps > 0)
-    summary_.ns_per_particle_step = summary_.wall_seconds * 1e9 / (double(dem_->size()) * double(steps));
+    summary_.ns_per_particle_step = seconds_since(t0) * 1e9 / (double(dem_->size()) * double(steps));
   if (output) {
-    write_vtk(out_dir, snapshot++);
+    csv.flush();
+    save_checkpoint(out_dir);  // before the final snapshot: a resume writes that index again
+    write_vtk(out_dir, clock_.snapshot);
+    final_snapshot_time_ = t_;
+    write_series(out_dir, true);
+    const Sample last = sample();
     nlohmann::json j{
         {"scene", summary_.scene},
         {"description", scene_.text("scene.description")},
@@ -719,9 +1029,9 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
                        {"omega_dt_limit", stability_.omega_dt_limit}, {"dt_max", stability_.dt_max},
                        {"measured_omega_dt", stability_.measured_omega_dt},
                        {"within_limit", stability_.within_limit}}},
-        {"final", {{"bed_height", samples_.back().bed_height}, {"eps_bed", samples_.back().eps_bed},
-                   {"eps_std", samples_.back().eps_std}, {"pressure_drop", samples_.back().pressure_drop},
-                   {"bed_weight_per_area", samples_.back().bed_weight_per_area}}},
+        {"final", {{"bed_height", last.bed_height}, {"eps_bed", last.eps_bed},
+                   {"eps_std", last.eps_std}, {"pressure_drop", last.pressure_drop},
+                   {"bed_weight_per_area", last.bed_weight_per_area}}},
     };
     std::ofstream(out_dir + "/summary.json") << j.dump(2) << '\n';
   }

@@ -16,7 +16,7 @@ constexpr double packing_time = 0.05;  // the plug forms at 0.02-0.04 s
 
 scene::Scene packing_plug() {
   scene::Scene s = scene::Scene::named("alumina-air");
-  for (const char* a : {"particles.count=945", "dem.box_width=2.1e-3", "dem.box_height=0.006",
+  for (const char* a : {"particles.count=945", "box.width=2.1e-3", "box.height=0.006",
                         "fluid.nx=10", "fluid.ny=20", "inlet.velocities=0.2",
                         "packing.lattice_fill=0.5", "packing.random_speed=0.01"})
     s.set(a);

@@ -33,8 +33,8 @@ TEST_CASE("fixed bed pressure drop matches the closure", "[coupled]") {
     s.set("particles.frozen=true");
     s.set("packing.lattice_fill=0.6");
     s.set("packing.random_speed=0.01");
-    s.set("dem.box_width=" + g17(W));
-    s.set("dem.box_height=" + g17(H));
+    s.set("box.width=" + g17(W));
+    s.set("box.height=" + g17(H));
     s.set("fluid.nx=1");
     s.set("fluid.ny=" + std::to_string(cells_y));
     const theory::Material m{d, s.number("material.rho_p"), s.number("material.rho_f"),

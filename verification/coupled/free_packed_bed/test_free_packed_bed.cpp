@@ -20,8 +20,8 @@ scene::Scene textbook(bool frozen) {
   scene::Scene s = scene::Scene::named("water-glass");
   for (const char* kv : {"material.d=1e-3", "material.rho_p=3000", "material.rho_f=1000",
                          "material.mu=0.1", "particles.count=300", "particles.E=1e7",
-                         "dem.E_wall=1e7", "dem.dt=1e-5", "dem.box_width=0.01",
-                         "dem.box_height=0.06", "dem.box_depth=1e-3", "box.periodic_x=true",
+                         "dem.E_wall=1e7", "dem.dt=1e-5", "box.width=0.01",
+                         "box.height=0.06", "box.depth=1e-3", "box.periodic_x=true",
                          "fluid.nx=1", "fluid.ny=40", "inlet.times=0", "inlet.velocities=0"})
     s.set(kv);
   s.set(std::string("particles.frozen=") + (frozen ? "true" : "false"));

@@ -28,8 +28,8 @@ Settling settle_one(const std::string& preset, double height_in_d, double cell_i
   const double d = s.number("material.d");
   const double W = 4 * cell_in_d * d, H = height_in_d * d;
   s.set("particles.count=1");
-  s.set("dem.box_width=" + g17(W));
-  s.set("dem.box_height=" + g17(H));
+  s.set("box.width=" + g17(W));
+  s.set("box.height=" + g17(H));
   s.set("fluid.nx=" + std::to_string(static_cast<int>(std::lround(W / (cell_in_d * d)))));
   s.set("fluid.ny=" + std::to_string(static_cast<int>(std::lround(H / (cell_in_d * d)))));
   s.set("inlet.velocities=0");

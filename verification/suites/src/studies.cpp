@@ -96,7 +96,7 @@ Variant grid_variant(int nx, int ny, bool finest = false) {
 /// taller initial lattice (packing.lattice_fill) to hold its particles at 1.05 d spacing.
 Variant width_variant(double W, int n, int nx, bool finest = false, double lattice_fill = 0) {
   Variant v{"width", str(W * 1e3) + " mm (" + std::to_string(n) + " particles)", double(n),
-            {"dem.box_width=" + str(W), "particles.count=" + std::to_string(n),
+            {"box.width=" + str(W), "particles.count=" + std::to_string(n),
              "fluid.nx=" + std::to_string(nx)},
             finest};
   if (lattice_fill > 0) v.sets.push_back("packing.lattice_fill=" + str(lattice_fill));
@@ -156,8 +156,8 @@ std::vector<CaseSpec> trade_cases() {
     // planar, 2D, 2.1 mm (30 d) / 945 particles; the width knob's finest is the quick suite's
     // 5 mm.
     CaseSpec c = rain_down_case(1.5);
-    c.sets = cat({short_fall, {"particles.count=945", "dem.box_width=2.1e-3",
-                               "dem.box_height=0.006", "fluid.nx=10", "fluid.ny=20"}});
+    c.sets = cat({short_fall, {"particles.count=945", "box.width=2.1e-3",
+                               "box.height=0.006", "fluid.nx=10", "fluid.ny=20"}});
     c.doc = "trade: 2D walled alumina rain-down at 1.5 u_mf";
     c.fit_group = "";  // one velocity under different knobs: no fit
     const double E0 = 1e8, dt0 = 5e-7;
@@ -183,12 +183,12 @@ using Check = ExtremeInfo::Check;
 
 // A small periodic water column (300 glass spheres, 2 mm x 2 cm, 1 x 20 cells, E = 1e7 Pa,
 // dt = 5e-6 s): the base most water edges start from.
-const std::vector<std::string> small_water{"particles.count=300", "dem.box_width=2e-3",
-                                           "dem.box_height=0.02", "fluid.nx=1", "fluid.ny=20",
+const std::vector<std::string> small_water{"particles.count=300", "box.width=2e-3",
+                                           "box.height=0.02", "fluid.nx=1", "fluid.ny=20",
                                            "box.periodic_x=true"};
 // A small periodic air column (300 alumina particles, 0.7 mm x 6 mm, 1 x 30 cells).
-const std::vector<std::string> small_air{"particles.count=300", "dem.box_width=7e-4",
-                                         "dem.box_height=0.006", "fluid.nx=1", "fluid.ny=30",
+const std::vector<std::string> small_air{"particles.count=300", "box.width=7e-4",
+                                         "box.height=0.006", "fluid.nx=1", "fluid.ny=30",
                                          "box.periodic_x=true"};
 // Particles left where the lattice puts them (no settling): a dilute suspension at rest.
 const std::vector<std::string> spread{"packing.max_time=1e-6", "packing.lattice_fill=0.95",
@@ -261,13 +261,13 @@ std::vector<CaseSpec> extreme_cases() {
   v.push_back(at_rest(extreme("very-stiff-contacts-small-dt", "water-glass",
                               cat({water, {"particles.E=1e11", "dem.E_wall=1e11",
                                            "dem.dt=1.2e-7", "particles.count=100",
-                                           "dem.box_height=0.01", "fluid.ny=10"}}),
+                                           "box.height=0.01", "fluid.ny=10"}}),
                               "very stiff contacts (E = 1e11 Pa) at dt = 1.2e-7 s", "stable-accurate",
                               Check::packed_at_rest, 0.01, 0.02, at_rest_reason), 0.8));
   // --- voidage edges
   v.push_back(extreme("dilute-suspension", "water-glass",
                       cat({soft_water, spread,
-                           {"particles.count=20", "dem.box_width=2e-3", "dem.box_height=0.03",
+                           {"particles.count=20", "box.width=2e-3", "box.height=0.03",
                             "fluid.nx=1", "fluid.ny=15", "box.periodic_x=true"}}),
                       "voidage -> 1: 20 glass spheres settling in water (eps > 0.99)",
                       "stable-accurate", Check::batch_settling, 0.03, 0.3, settling_reason));
@@ -309,8 +309,8 @@ std::vector<CaseSpec> extreme_cases() {
   // --- Reynolds number
   v.push_back(extreme("tiny-particles", "water-glass",
                       cat({spread,
-                           {"material.d=1e-5", "particles.count=20", "dem.box_width=1e-4",
-                            "dem.box_height=1.5e-3", "dem.box_depth=1e-5", "fluid.nx=1",
+                           {"material.d=1e-5", "particles.count=20", "box.width=1e-4",
+                            "box.height=1.5e-3", "box.depth=1e-5", "fluid.nx=1",
                             "fluid.ny=15", "box.periodic_x=true", "particles.E=1e7",
                             "dem.E_wall=1e7", "dem.dt=1e-7"}}),
                       "Re_p -> 0: 10 um glass settling in water (Re_p ~ 5e-4)",
@@ -347,8 +347,8 @@ std::vector<CaseSpec> extreme_cases() {
   // --- density ratio
   v.push_back(extreme("near-neutral-buoyancy", "water-glass",
                       cat({soft_water, spread,
-                           {"material.rho_p=1010", "particles.count=20", "dem.box_width=2e-3",
-                            "dem.box_height=0.03", "fluid.nx=1", "fluid.ny=15",
+                           {"material.rho_p=1010", "particles.count=20", "box.width=2e-3",
+                            "box.height=0.03", "fluid.nx=1", "fluid.ny=15",
                             "box.periodic_x=true"}}),
                       "density ratio 1.01 (rho_p = 1010 kg/m3 in water), dilute settling",
                       "stable-accurate", Check::batch_settling, 0.03, 0.3, settling_reason));

@@ -125,7 +125,7 @@ CaseSpec glass_column_case() {
   c.kind = Kind::column;
   c.scene = "water-glass";
   c.sets = cat({soft_water, short_fall,
-                {"particles.count=600", "dem.box_width=2e-3", "dem.box_height=0.03",
+                {"particles.count=600", "box.width=2e-3", "box.height=0.03",
                  "fluid.nx=1", "fluid.ny=60", "box.periodic_x=true",
                  "fluid.voidage_method=kernel"}});
   c.doc = "1D glass-water column: Eq. (7) from packed and from steady, steady voidage";
@@ -143,8 +143,8 @@ CaseSpec alumina_2d_case(double U) {
   CaseSpec c;
   c.kind = Kind::regime;
   c.scene = "alumina-air";
-  c.sets = cat({short_fall, {"particles.count=1200", "dem.box_width=1.5e-3",
-                             "dem.box_height=0.01", "fluid.nx=10", "fluid.ny=40"}});
+  c.sets = cat({short_fall, {"particles.count=1200", "box.width=1.5e-3",
+                             "box.height=0.01", "fluid.nx=10", "fluid.ny=40"}});
   c.doc = "2D alumina-air bed: regime vs the PBM's u_mb";
   c.U = U;
   c.duration = 0.25;
@@ -165,8 +165,8 @@ CaseSpec rain_down_case(double U_over_umf) {
   CaseSpec c;
   c.kind = Kind::rain_down;
   c.scene = "alumina-air";
-  c.sets = cat({short_fall, {"particles.count=2250", "dem.box_width=5e-3",
-                             "dem.box_height=0.006", "fluid.nx=25", "fluid.ny=20"}});
+  c.sets = cat({short_fall, {"particles.count=2250", "box.width=5e-3",
+                             "box.height=0.006", "fluid.nx=25", "fluid.ny=20"}});
   c.doc = "2D walled alumina plug against the top grid: rain-down (dynamic shock) speed";
   c.U_pack = 0.2;
   c.t_drop = 0.06;
@@ -267,7 +267,7 @@ std::vector<CaseSpec> quick_cases() {
     CaseSpec c = glass_column_case();
     c.name = "glass-step-" + str(u2 * 1e3);
     c.sets = cat({soft_water, short_fall,
-                  {"particles.count=1200", "dem.box_width=3.6e-3", "dem.box_height=0.03",
+                  {"particles.count=1200", "box.width=3.6e-3", "box.height=0.03",
                    "fluid.nx=6", "fluid.ny=50", "fluid.voidage_method=kernel"}});
     c.u2 = u2;
     c.duration = 8.5;
@@ -287,7 +287,7 @@ std::vector<CaseSpec> quick_cases() {
     c.kind = Kind::regime;
     c.scene = "water-glass";
     c.sets = cat({soft_water, short_fall,
-                  {"particles.count=700", "dem.box_width=3.6e-3", "dem.box_height=0.024",
+                  {"particles.count=700", "box.width=3.6e-3", "box.height=0.024",
                    "fluid.nx=6", "fluid.ny=40"}});
     c.doc = "2D glass-water bed at 4.0 mm/s: homogeneous, steady voidage";
     c.U = 4.0e-3;
@@ -435,8 +435,8 @@ std::vector<CaseSpec> rain_down_study_cases() {
       c.name = "study-" + g.name + "-" + str(f);
       c.fit_group = "study-" + g.name;
       c.sets = cat({short_fall,
-                    {"particles.count=" + std::to_string(g.count), "dem.box_width=" + str(g.width),
-                     "dem.box_height=0.006", "fluid.nx=" + std::to_string(g.nx),
+                    {"particles.count=" + std::to_string(g.count), "box.width=" + str(g.width),
+                     "box.height=0.006", "fluid.nx=" + std::to_string(g.nx),
                      "fluid.ny=" + std::to_string(g.ny)},
                     g.extra});
       c.doc = "rain-down study " + g.name + " at " + str(f) + " u_mf";
@@ -585,8 +585,8 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   }
   const auto t0 = Clock::now();
   CoupledRun run(s, o.verbose && !o.rescore);
-  const double W = s.number("dem.box_width"), D = s.number("dem.box_depth");
-  const double box_top = s.number("dem.box_height"), d_p = s.number("material.d");
+  const double W = s.number("box.width"), D = s.number("box.depth");
+  const double box_top = s.number("box.height"), d_p = s.number("material.d");
   const bool periodic = s.flag("box.periodic_x");
   if (resume) {
     run.dem().load_checkpoint(ck_bin.string());
@@ -642,10 +642,10 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   }
   bool event_done = !std::isnan(d.inlet_after_event);
   const int nx = s.integer("fluid.nx"), ny = s.integer("fluid.ny");
-  const double dx = s.number("dem.box_width") / nx, dy = s.number("dem.box_height") / ny;
+  const double dx = s.number("box.width") / nx, dy = s.number("box.height") / ny;
   std::vector<double> top;
   const std::size_t n_top = static_cast<std::size_t>(
-      std::max(1.0, std::round(s.number("dem.box_width") / s.number("material.d"))));
+      std::max(1.0, std::round(s.number("box.width") / s.number("material.d"))));
   auto record = [&] {
     const Sample smp = run.sample();
     const double t = offset + run.time();
@@ -721,7 +721,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"closure", s.text("fluid.closure")},
                     {"particles", d.n_particles},
                     {"grid", {nx, ny}},
-                    {"box", {s.number("dem.box_width"), s.number("dem.box_height"), s.number("dem.box_depth")}},
+                    {"box", {s.number("box.width"), s.number("box.height"), s.number("box.depth")}},
                     {"periodic_x", s.flag("box.periodic_x")},
                     {"E", s.number("particles.E")},
                     {"eps0", d.eps0},
@@ -925,7 +925,7 @@ json analyse_curve(const CaseSpec& spec, const Driven& d, const std::string& clo
   const auto eb = column(d.rows, [](const Row& r) { return r.eps_bed; });
   const auto levels = curve_levels(t, U, dp, eb, spec.window_fraction);
   // The bed's buoyant weight per area: what the fluidized bed's pressure drop carries.
-  const double area = s.number("dem.box_width") * s.number("dem.box_depth");
+  const double area = s.number("box.width") * s.number("box.depth");
   const double W = d.n_particles * m.buoyant_weight() / area;
   // The packed bed's voidage: the packing's eps0 (the column-top surface, as every other
   // record's u_mf(eps0)); the re-packed bed's: eps0 plus the change of the bed-height voidage
@@ -1062,8 +1062,8 @@ json analyse_rain_down(const CaseSpec& spec, const Driven& d, const std::string&
   // Lower edge from the plug's solid volume at the plug's packed solid fraction: the plug
   // (particles connected to the grid, plug_members) as a layer of equivalent thickness. Less
   // than one particle layer left: the top surface has detached.
-  const double W = s.number("dem.box_width"), D = s.number("dem.box_depth");
-  const double top = s.number("dem.box_height"), d_p = m.d;
+  const double W = s.number("box.width"), D = s.number("box.depth");
+  const double top = s.number("box.height"), d_p = m.d;
   std::vector<double> t;
   std::vector<std::optional<double>> edge;
   for (const auto& r : d.plug) {

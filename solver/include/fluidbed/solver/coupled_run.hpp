@@ -27,6 +27,7 @@
 #include "fluidbed/theory/material.hpp"
 
 #include <cstdint>
+#include <iosfwd>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -46,6 +47,8 @@ struct Sample {
   /// across the whole bed, its bottom half cell included (FluidSolver::inlet_pressure) [Pa]
   double pressure_drop = 0;
   double bed_weight_per_area = 0;  ///< N (rho_p - rho_f) g V_p / (W D) [Pa]
+  /// Mean top (y + R) of the highest round(W / d) particles: a second surface measure [m]
+  double top_particles_height = 0;
   double kinetic_energy = 0;  ///< particles, translational + rotational [J]
   double mass_balance = 0;    ///< fluid-mass residual of the last fluid step, relative [-]
   double momentum_balance = 0;  ///< |drag on particles - drag lost by fluid| / |drag| [-]
@@ -76,6 +79,21 @@ struct RunSummary {
   double min_relaxation_time = std::numeric_limits<double>::infinity();
 };
 
+/// One column of timeseries.csv: its name, SI unit, meaning and the Sample field it holds.
+struct SampleColumn {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+  double (*get)(const Sample&);
+};
+/// The columns of timeseries.csv, in file order (the one time-series format: `fluidbed run`
+/// and `fluidbed verify` cases both write it).
+const std::vector<SampleColumn>& sample_columns();
+/// The column table as Markdown (docs/output.md is generated from it).
+std::string sample_columns_markdown();
+void write_timeseries_header(std::ostream& out);
+void write_timeseries_row(std::ostream& out, const Sample& s);
+
 class CoupledRun {
  public:
   /// Validates the scene and builds everything; packs the bed (deterministic for the seed).
@@ -91,6 +109,23 @@ class CoupledRun {
   /// scene.toml and VTK snapshots there, and prints progress lines; a run that starts at t = 0
   /// writes its packed bed there as well (packed.ckpt, packed.json: `run --from`).
   void run(double duration, const std::string& out_dir = "");
+
+  /// Advances to run time t_end (absolute, as time()); otherwise as run(). A run loaded from
+  /// a checkpoint (load_checkpoint) continues its output in out_dir: the time series is cut
+  /// back to the checkpoint's rows and appended, the snapshots and .pvd series go on.
+  void run_until(double t_end, const std::string& out_dir = "");
+
+  /// The run's whole state, in DIR/checkpoint/ (written to a temporary folder and renamed, so
+  /// a run killed while writing keeps the previous one): dem.ckpt (particles, contacts, the
+  /// neighbour list, dem/system.hpp) and run.ckpt (fluid fields, voidage and its previous
+  /// value, the coupling interval and its automatic state, the inlet schedule, the clock, the
+  /// output clock and the summary's counters, and the scene that ran). run() writes one at its
+  /// end and every run.checkpoint_interval wall-clock seconds.
+  void save_checkpoint(const std::string& dir) const;
+  /// Loads DIR/checkpoint/ into a run built from the same scene (every key but run.* must
+  /// equal the checkpoint's, or it is refused naming the key); run_until() then continues
+  /// bitwise as the uninterrupted run would have.
+  void load_checkpoint(const std::string& dir);
 
   /// Runs until t (absolute run time) without output (used by verification cases).
   void advance_to(double t);
@@ -170,6 +205,18 @@ class CoupledRun {
   double surface_phi_ref_ = 0;        ///< held reference of bed_height() (0: not yet set)
   mutable double last_phi_ref_ = 0;   ///< the reference bed_height() last used
   RunSummary summary_;
+  /// Where the output of run() stands, so that a resumed run continues it.
+  struct OutputClock {
+    bool active = false;       ///< run() has started output in dir
+    std::string dir;
+    double next_out = 0, next_snap = 0;  ///< run times of the next sample and snapshot [s]
+    std::int32_t snapshot = 0;           ///< index of the next snapshot file
+    std::int64_t csv_rows = 0;           ///< rows of timeseries.csv written (header excluded)
+    std::vector<double> snapshot_times;  ///< times of snapshots 0 .. snapshot-1 [s]
+  };
+  OutputClock clock_;
+  void write_series(const std::string& dir, bool with_final) const;  ///< the .pvd files
+  double final_snapshot_time_ = -1;  ///< time of the end-of-run snapshot (index clock_.snapshot)
 };
 
 }  // namespace fluidbed

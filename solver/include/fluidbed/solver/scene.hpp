@@ -3,8 +3,9 @@
 // allowed range or choices, doc string). The TOML reader, the `--set key=value` overrides, the
 // validation and the generated reference (docs/scene-reference.md) all read that table.
 //
-// DEM parameters are not repeated here: the [dem] section is generated from
-// fluidbed::dem::dem_param_specs(), the DEM's own declarations.
+// DEM parameters are not repeated here: the [box] extents and the [dem] section are generated
+// from fluidbed::dem::dem_param_specs(), the DEM's own declarations. Each section's keys are
+// contiguous in the table, so the TOML written by to_toml() names each section once.
 #include <map>
 #include <string>
 #include <string_view>
@@ -27,6 +28,11 @@ struct Param {
   std::vector<std::string> choices;   ///< allowed values of a text parameter (empty: free text)
   std::string doc;
 };
+
+/// The scene key of a DEM parameter (dem::dem_param_specs()): "box.width" for box_width,
+/// "dem.dt" for dt; "" for gravity, which is not a scene key (theory::g acts on the fluid, the
+/// buoyancy, the diagnostics and the PBM as well as on the DEM).
+std::string dem_scene_key(std::string_view spec_key);
 
 /// The declaration table, in reference order.
 const std::vector<Param>& params();
@@ -54,6 +60,9 @@ class Scene {
   bool flag(const std::string& key) const;
   const std::string& text(const std::string& key) const;
   const std::vector<double>& numbers(const std::string& key) const;
+
+  /// A key's value as TOML writes it (numbers in the shortest form that reads back exactly).
+  std::string value_text(const std::string& key) const;
 
   /// The scene as TOML (every key), for the run folder: what was run, exactly.
   std::string to_toml() const;

@@ -181,6 +181,18 @@ class FluidSolver {
   const FluidProperties& properties() const { return props_; }
   long steps_done() const { return step_count_; }
 
+  /// The state carried between steps: face velocities, cell pressures (the next pressure
+  /// solve's starting guess too), the voidage of the last step and the step count. Everything
+  /// else is rebuilt inside each step, so restore(state()) continues bitwise (checkpoints).
+  struct State {
+    std::vector<double> u, v, p, eps;
+    long step = 0;
+  };
+  State state() const { return {u_, v_, p_, eps_, step_count_}; }
+  /// Restores a state() of a solver on the same grid; throws std::invalid_argument naming the
+  /// field whose size does not match this grid.
+  void restore(const State& s);
+
   /// Face velocities: u on x-faces (index j * x_faces_per_row + i), v on y-faces (j * nx + i).
   /// The largest dt at which a particle-free face in a flow U along y keeps
   /// explicit_stability <= 1 [s].

@@ -19,6 +19,7 @@ class InletSchedule {
   double max_velocity() const;
   const std::vector<double>& times() const { return times_; }
   const std::vector<double>& velocities() const { return velocities_; }
+  Profile profile() const { return profile_; }
 
  private:
   std::vector<double> times_, velocities_;
