@@ -3,6 +3,7 @@ add_executable(fluidbed app/main.cpp app/subcommands.cpp app/cmd_theory.cpp app/
 target_link_libraries(fluidbed PRIVATE fluidbed_solver nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(fluidbed PRIVATE FLUIDBED_COMMIT="${FLUIDBED_COMMIT}"
   FLUIDBED_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/reports/fluidbed_report.py"
+  FLUIDBED_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/reports/run_plots.py"
   FLUIDBED_PYTHON="${FLUIDBED_PYTHON}")
 
 foreach(suite dem cfd coupled)

@@ -8,7 +8,6 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -163,12 +162,7 @@ std::string range_text(const Param& p) {
          (p.max_inclusive ? "]" : ")");
 }
 
-/// The shortest text that reads back as exactly x (to_toml round-trips bitwise).
-std::string exact(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+std::string exact(double x) { return theory::format_exact(x); }
 
 std::string value_text(const Value& v) {
   if (auto d = std::get_if<double>(&v)) return exact(*d);

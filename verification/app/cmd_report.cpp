@@ -18,6 +18,9 @@
 #ifndef FLUIDBED_REPORT_SCRIPT
 #define FLUIDBED_REPORT_SCRIPT "reports/fluidbed_report.py"
 #endif
+#ifndef FLUIDBED_PLOT_SCRIPT
+#define FLUIDBED_PLOT_SCRIPT "reports/run_plots.py"
+#endif
 #ifndef FLUIDBED_PYTHON
 #define FLUIDBED_PYTHON "/usr/bin/python3"
 #endif
@@ -30,6 +33,26 @@ struct ReportOptions {
   std::string dir;
   std::string out;
 };
+
+[[noreturn]] void exec_python(const char* what, std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(FLUIDBED_PYTHON, argv.data());
+  throw std::runtime_error(std::string(what) + ": cannot run " + FLUIDBED_PYTHON + ": " +
+                           std::strerror(errno) + " (install python3-numpy and python3-matplotlib: ci/setup.sh)");
+}
+
+int run_plot(const ReportOptions& o) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(fs::path(o.dir) / "timeseries.csv"))
+    throw std::invalid_argument("fluidbed plot: DIR = '" + o.dir +
+                                "' holds no timeseries.csv (give the --out folder of a "
+                                "`fluidbed run`)");
+  std::vector<std::string> args{FLUIDBED_PYTHON, FLUIDBED_PLOT_SCRIPT, o.dir};
+  if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  exec_python("fluidbed plot", args);
+}
 
 int run_report(const ReportOptions& o) {
   namespace fs = std::filesystem;
@@ -45,12 +68,7 @@ int run_report(const ReportOptions& o) {
     args.push_back("--out");
     args.push_back(o.out);
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  execv(FLUIDBED_PYTHON, argv.data());
-  throw std::runtime_error(std::string("fluidbed report: cannot run ") + FLUIDBED_PYTHON + ": " +
-                           std::strerror(errno) + " (install python3-numpy and python3-matplotlib: ci/setup.sh)");
+  exec_python("fluidbed report", args);
 }
 
 }  // namespace
@@ -63,6 +81,17 @@ Subcommand report_command() {
                 ->required();
             sub.add_option("--out", o->out, "write the report here instead of DIR");
             return [o] { return run_report(*o); };
+          }};
+}
+
+Subcommand plot_command() {
+  return {"plot", "Figures of a run folder: bed height, voidage and pressure drop / bed weight "
+                  "over time, the last voidage field (DIR/plots/*.png)",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto o = std::make_shared<ReportOptions>();
+            sub.add_option("DIR", o->dir, "output folder of `fluidbed run --out`")->required();
+            sub.add_option("--out", o->out, "write the PNGs here instead of DIR/plots");
+            return [o] { return run_plot(*o); };
           }};
 }
 

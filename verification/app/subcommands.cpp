@@ -11,6 +11,7 @@ Subcommand scene_command();
 Subcommand dem_command();
 Subcommand verify_command();
 Subcommand report_command();
+Subcommand plot_command();
 
 std::span<const Subcommand> subcommands() {
   static const std::array table{
@@ -20,6 +21,7 @@ std::span<const Subcommand> subcommands() {
       dem_command(),
       verify_command(),
       report_command(),
+      plot_command(),
   };
   return table;
 }

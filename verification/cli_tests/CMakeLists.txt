@@ -17,3 +17,12 @@ add_test(NAME "cli:report"
 add_test(NAME "cli:run-from-packed-bed"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_run_from.py $<TARGET_FILE:fluidbed>
                  ${CMAKE_CURRENT_BINARY_DIR}/run-from)
+# The scene round trip (print, run; a run folder's scene.toml run again) and `run --resume`,
+# bitwise, on both shipped scenes reduced to 200 particles.
+add_test(NAME "cli:scene-round-trip-and-resume"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_run_resume.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_CURRENT_BINARY_DIR}/run-resume)
+# `fluidbed plot DIR`: the figures of a run folder, and the binary VTK files they read.
+add_test(NAME "cli:plot"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_CURRENT_BINARY_DIR}/plot)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <type_traits>
@@ -485,18 +486,6 @@ void CoupledRun::set_inlet(const coupling::InletSchedule& inlet) {
   inlet_.emplace(inlet);
 }
 
-void CoupledRun::particles_replaced() {
-  auto& p = dem_->particles();
-  weights_->update(p.x, p.y, p.radius);
-  weights_->voidage(p.radius, eps_floor_, eps_ceiling_, eps_);
-  eps_old_ = eps_;
-  fluid_steps_dt_ = 0;
-  if (fluid_) {
-    fluid_->initialise_hydrostatic(eps_, inlet_->at(t_));
-    refresh_cell_fields();
-  }
-}
-
 double CoupledRun::bed_height() const {
   // Row solid fractions on rows a quarter diameter high, from the particles themselves (exact
   // sphere-slab volumes): independent of the fluid grid. On the fluid's cells the measure locks
@@ -594,36 +583,77 @@ Sample CoupledRun::sample() const {
   return s;
 }
 
+namespace {
+
+/// Legacy VTK BINARY sections hold big-endian values.
+template <class T>
+void put_big_endian(std::ostream& out, T v) {
+  static_assert(sizeof(T) == 8 || sizeof(T) == 4);
+  if constexpr (sizeof(T) == 8) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, 8);
+    if constexpr (std::endian::native == std::endian::little) u = __builtin_bswap64(u);
+    out.write(reinterpret_cast<const char*>(&u), 8);
+  } else {
+    std::uint32_t u;
+    std::memcpy(&u, &v, 4);
+    if constexpr (std::endian::native == std::endian::little) u = __builtin_bswap32(u);
+    out.write(reinterpret_cast<const char*>(&u), 4);
+  }
+}
+
+void put_scalars(std::ostream& out, const char* name, const std::vector<double>& v) {
+  out << "SCALARS " << name << " double 1\nLOOKUP_TABLE default\n";
+  for (double x : v) put_big_endian(out, x);
+  out << '\n';
+}
+
+void put_vectors(std::ostream& out, const char* name, const std::vector<double>& x,
+                 const std::vector<double>& y, const std::vector<double>& z) {
+  out << "VECTORS " << name << " double\n";
+  for (std::size_t i = 0; i < x.size(); ++i)
+    put_big_endian(out, x[i]), put_big_endian(out, y[i]), put_big_endian(out, z.empty() ? 0.0 : z[i]);
+  out << '\n';
+}
+
+}  // namespace
+
 void CoupledRun::write_vtk(const std::string& dir, int index) const {
+  // Legacy VTK, BINARY (big-endian; ParaView and VisIt read it; 3-4x smaller and faster to
+  // write than ASCII). Fields and units: docs/output.md.
   char name[64];
   std::snprintf(name, sizeof name, "/particles_%05d.vtk", index);
   const auto& p = dem_->particles();
+  const std::size_t n = p.size();
   {
-    std::ofstream f(dir + name);
-    f << "# vtk DataFile Version 3.0\nfluidbed particles t = " << t_ << " s\nASCII\n"
-      << "DATASET POLYDATA\nPOINTS " << p.size() << " double\n";
-    for (std::size_t i = 0; i < p.size(); ++i) f << p.x[i] << ' ' << p.y[i] << ' ' << p.z[i] << '\n';
-    f << "VERTICES " << p.size() << ' ' << 2 * p.size() << '\n';
-    for (std::size_t i = 0; i < p.size(); ++i) f << "1 " << i << '\n';
-    f << "POINT_DATA " << p.size() << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
-    for (std::size_t i = 0; i < p.size(); ++i) f << p.radius[i] << '\n';
-    f << "VECTORS velocity double\n";
-    for (std::size_t i = 0; i < p.size(); ++i) f << p.vx[i] << ' ' << p.vy[i] << ' ' << p.vz[i] << '\n';
+    std::ofstream f(dir + name, std::ios::binary);
+    f << "# vtk DataFile Version 3.0\nfluidbed particles, run time t = " << num(t_)
+      << " s\nBINARY\nDATASET POLYDATA\nPOINTS " << n << " double\n";
+    for (std::size_t i = 0; i < n; ++i)
+      put_big_endian(f, p.x[i]), put_big_endian(f, p.y[i]), put_big_endian(f, p.z[i]);
+    f << "\nVERTICES " << n << ' ' << 2 * n << '\n';
+    for (std::size_t i = 0; i < n; ++i)
+      put_big_endian(f, std::int32_t{1}), put_big_endian(f, static_cast<std::int32_t>(i));
+    f << "\nPOINT_DATA " << n << "\nSCALARS id int 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < n; ++i) put_big_endian(f, static_cast<std::int32_t>(i));
+    f << '\n';
+    put_scalars(f, "radius", p.radius);
+    put_vectors(f, "velocity", p.vx, p.vy, p.vz);
+    put_vectors(f, "angular_velocity", p.wx, p.wy, p.wz);
+    put_vectors(f, "force", p.fx, p.fy, p.fz);
+    put_vectors(f, "fluid_force", p.fx_ext, p.fy_ext, p.fz_ext);
   }
   if (!fluid_) return;
   std::snprintf(name, sizeof name, "/fluid_%05d.vtk", index);
-  std::ofstream f(dir + name);
+  std::ofstream f(dir + name, std::ios::binary);
   const int nx = cells_.nx, ny = cells_.ny;
-  f << "# vtk DataFile Version 3.0\nfluidbed fluid t = " << t_ << " s\nASCII\n"
-    << "DATASET STRUCTURED_POINTS\nDIMENSIONS " << nx + 1 << ' ' << ny + 1 << " 2\n"
-    << "ORIGIN 0 0 " << -0.5 * cells_.depth << "\nSPACING " << cells_.dx() << ' ' << cells_.dy()
-    << ' ' << cells_.depth << "\nCELL_DATA " << nx * ny << "\nSCALARS voidage double 1\n"
-    << "LOOKUP_TABLE default\n";
-  for (double e : eps_) f << e << '\n';
-  f << "SCALARS pressure double 1\nLOOKUP_TABLE default\n";
-  for (double pr : fluid_->pressure()) f << pr << '\n';
-  f << "VECTORS velocity double\n";
-  for (std::size_t c = 0; c < eps_.size(); ++c) f << ux_[c] << ' ' << uy_[c] << " 0\n";
+  f << "# vtk DataFile Version 3.0\nfluidbed fluid, run time t = " << num(t_)
+    << " s\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS " << nx + 1 << ' ' << ny + 1
+    << " 2\nORIGIN 0 0 " << num(-0.5 * cells_.depth) << "\nSPACING " << num(cells_.dx()) << ' '
+    << num(cells_.dy()) << ' ' << num(cells_.depth) << "\nCELL_DATA " << nx * ny << '\n';
+  put_scalars(f, "voidage", eps_);
+  put_scalars(f, "pressure", fluid_->pressure());
+  put_vectors(f, "interstitial_velocity", ux_, uy_, {});
 }
 
 namespace {
@@ -702,7 +732,7 @@ void write_timeseries_header(std::ostream& out) {
 
 void write_timeseries_row(std::ostream& out, const Sample& s) {
   for (std::size_t k = 0; k < sample_columns().size(); ++k)
-    out << (k ? "," : "") << sample_columns()[k].get(s);
+    out << (k ? "," : "") << theory::format_exact(sample_columns()[k].get(s));
   out << '\n';
 }
 
@@ -886,6 +916,24 @@ void CoupledRun::write_series(const std::string& dir, bool with_final) const {
   }
 }
 
+void CoupledRun::save_packed_bed(const std::string& dir) const {
+  if (t_ != 0 || summary_.dem_steps != 0)
+    throw std::logic_error("save_packed_bed: the run has stepped; the packed bed is gone");
+  std::filesystem::create_directories(dir);
+  dem_->save_checkpoint(dir + "/" + packed_checkpoint);
+  nlohmann::json rec{{"keys", packing_keys(scene_)},
+                     {"commit", FLUIDBED_COMMIT},
+                     {"packed_from", packed_from_.empty() ? nlohmann::json(nullptr)
+                                                           : nlohmann::json(packed_from_)},
+                     {"packing", {{"eps0", packing_.eps0},
+                                  {"surface_height", packing_.surface_height},
+                                  {"settle_time", packing_.settle_time},
+                                  {"converged", packing_.converged},
+                                  {"dt_settle", packing_.dt_settle},
+                                  {"steps", packing_.steps}}}};
+  std::ofstream(dir + "/" + packed_record) << rec.dump(2) << '\n';
+}
+
 void CoupledRun::run(double duration, const std::string& out_dir) {
   theory::require_in_range("run.duration", duration, 0.0, 1e6, "s");
   run_until(t_ + duration, out_dir);
@@ -906,20 +954,7 @@ void CoupledRun::run_until(double t_end, const std::string& out_dir) {
     scene::Scene ran = scene_;
     ran.set_value("run.duration", t_end, "run");
     std::ofstream(out_dir + "/scene.toml") << ran.to_toml();
-    if (t_ == 0 && summary_.dem_steps == 0 && !continuing) {  // the packed bed, for `run --from`
-      dem_->save_checkpoint(out_dir + "/" + packed_checkpoint);
-      nlohmann::json rec{{"keys", packing_keys(scene_)},
-                         {"commit", FLUIDBED_COMMIT},
-                         {"packed_from", packed_from_.empty() ? nlohmann::json(nullptr)
-                                                               : nlohmann::json(packed_from_)},
-                         {"packing", {{"eps0", packing_.eps0},
-                                      {"surface_height", packing_.surface_height},
-                                      {"settle_time", packing_.settle_time},
-                                      {"converged", packing_.converged},
-                                      {"dt_settle", packing_.dt_settle},
-                                      {"steps", packing_.steps}}}};
-      std::ofstream(out_dir + "/" + packed_record) << rec.dump(2) << '\n';
-    }
+    if (t_ == 0 && summary_.dem_steps == 0 && !continuing) save_packed_bed(out_dir);
     const std::string csv_path = out_dir + "/timeseries.csv";
     if (continuing) {
       truncate_rows(csv_path, clock_.csv_rows);

@@ -33,6 +33,8 @@ namespace fs = std::filesystem;
 namespace detail {
 
 std::string str(double x) { return theory::format_number(x); }
+/// Numbers in files that a rescore or a resume reads again: exact, so they read back bitwise.
+std::string exact(double x) { return theory::format_exact(x); }
 
 // Quick water cases: E = 1e7 Pa and dt = 5e-6 s. With the paper's E = 1e8 Pa the settled
 // glass bed is unstable above dt ~ 3e-6 s (multi-contact vibration; the solver refuses it).
@@ -454,27 +456,6 @@ struct Row {
 };
 
 
-/// The part of a step schedule from absolute time t0 on, in the time of a run resumed at t0.
-coupling::InletSchedule schedule_from(const coupling::InletSchedule& in, double t0) {
-  std::vector<double> times{0.0}, vel{in.at(t0)};
-  for (std::size_t i = 0; i < in.times().size(); ++i)
-    if (in.times()[i] > t0) {
-      times.push_back(in.times()[i] - t0);
-      vel.push_back(in.velocities()[i]);
-    }
-  return coupling::InletSchedule(times, vel, coupling::InletSchedule::Profile::step);
-}
-
-/// Shifts the scene's step schedule so that absolute time t0 becomes 0 (resume).
-void shift_schedule(scene::Scene& s, double t0) {
-  const auto shifted = schedule_from(
-      coupling::InletSchedule(s.numbers("inlet.times"), s.numbers("inlet.velocities"),
-                              coupling::InletSchedule::Profile::step),
-      t0);
-  s.set_value("inlet.times", shifted.times(), "resume");
-  s.set_value("inlet.velocities", shifted.velocities(), "resume");
-}
-
 using Clock = std::chrono::steady_clock;
 
 /// Drives one run: samples every `interval`, voidage fields from `fields_from`, checkpoints,
@@ -525,14 +506,35 @@ void read_plug(const fs::path& path, double t_max, Driven& d) {
 }
 
 void read_files(const fs::path& csv_path, const fs::path& fields_path, double t_max, Driven& d) {
+  // timeseries.csv by column name (the solver's format, sample_columns(); older folders wrote
+  // the first seven of its columns under the same names).
   std::ifstream in(csv_path);
   std::string line;
   std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream hs(line);
+    std::string n;
+    while (std::getline(hs, n, ',')) names.push_back(n);
+  }
+  auto index = [&](const char* n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  const int it = index("t"), iu = index("U_in"), ih = index("bed_height"), ie = index("eps_bed"),
+            is = index("eps_std"), ip = index("pressure_drop"), itop = index("top_particles_height");
+  if (it < 0 || iu < 0 || ih < 0 || ie < 0 || is < 0 || ip < 0)
+    throw std::runtime_error(csv_path.string() + ": not a fluidbed time series (header '" +
+                             line + "')");
   while (std::getline(in, line)) {
-    Row r{};
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &r.t, &r.U_in, &r.H,
-                    &r.eps_bed, &r.eps_std, &r.dp, &r.H_top) >= 6 && r.t <= t_max + 1e-12)
-      d.rows.push_back(r);
+    std::vector<double> v;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
+    if (v.size() < names.size()) continue;
+    Row r{v[it], v[iu], v[ih], v[ie], v[is], v[ip]};
+    if (itop >= 0) r.H_top = v[itop];
+    if (r.t <= t_max + 1e-12) d.rows.push_back(r);
   }
   std::ifstream fin(fields_path);
   while (std::getline(fin, line)) {
@@ -563,76 +565,61 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
     return d;
   }
   scene::Scene s = build_scene(spec, o.closure);
-  const fs::path ck_json = fs::path(dir) / "checkpoint.json", ck_bin = fs::path(dir) / "checkpoint.bin";
+  // Resume: the run's own checkpoint (CoupledRun::save_checkpoint: DEM, fluid, clocks, inlet)
+  // and the case's state beside it; the packed bed from packed.ckpt, so nothing is packed
+  // again. The resumed run is bitwise the uninterrupted one.
+  const fs::path case_state = fs::path(dir) / "case_state.json";
   const fs::path csv_path = fs::path(dir) / "timeseries.csv", fields_path = fs::path(dir) / "fields.csv";
-  double offset = 0;
   json ck;
-  const bool resume = o.checkpoint_every_s > 0 && fs::exists(ck_json) && fs::exists(ck_bin);
-  if (resume) {
-    std::ifstream(ck_json) >> ck;
-    offset = ck.at("t").get<double>();
-    shift_schedule(s, offset);
-    // A fixed interval is kept; an automatic one stays automatic (it adapts to the state).
-    if (s.integer("coupling.interval") > 0)
-      s.set("coupling.interval=" + std::to_string(ck.at("coupling_interval").get<int>()));
-    // An event already happened (a rain-down's drop): its inlet from the start of the resume.
-    if (ck.contains("inlet_after_event")) {
-      s.set("inlet.times=0");
-      s.set("inlet.velocities=" + str(ck.at("inlet_after_event").get<double>()));
-    }
-    s.set("packing.max_time=1e-4");  // the particles come from the checkpoint
-    s.set("packing.allow_unsettled=true");
-  }
+  std::vector<std::string> kept_rows;  // resume: the time series up to the checkpoint
+  const bool resume = o.checkpoint_every_s > 0 && fs::exists(case_state) &&
+                      fs::exists(fs::path(dir) / "checkpoint" / "run.ckpt") &&
+                      fs::exists(fs::path(dir) / "packed.ckpt");
   const auto t0 = Clock::now();
-  CoupledRun run(s, o.verbose && !o.rescore);
+  CoupledRun run(s, o.verbose && !o.rescore, resume ? dir : std::string());
   const double W = s.number("box.width"), D = s.number("box.depth");
   const double box_top = s.number("box.height"), d_p = s.number("material.d");
   const bool periodic = s.flag("box.periodic_x");
+  double eps_ref = std::numeric_limits<double>::quiet_NaN();
   if (resume) {
-    run.dem().load_checkpoint(ck_bin.string());
-    run.particles_replaced();  // voidage and fluid from the loaded particles, not the lattice
+    std::ifstream(case_state) >> ck;
+    run.load_checkpoint(dir);
     d.eps0 = ck.at("eps0").get<double>();
-    // The fluid restarts from hydrostatic: relax it for 3 fluid steps with the particles held
-    // (scene_ is the run's own copy; particles.frozen is read at every interval).
-    auto& own = const_cast<scene::Scene&>(run.scene());
-    own.set("particles.frozen=true");
-    run.advance_to(3.5 * run.dt_cfd());
-    own.set("particles.frozen=false");
-    offset -= run.time();
+    if (ck.contains("eps_ref")) eps_ref = ck.at("eps_ref").get<double>();
     // Earlier rows and fields from the files, up to the checkpoint time.
-    read_files(csv_path, fields_path, ck.at("t").get<double>(), d);
-    read_plug(fs::path(dir) / "plug.csv", ck.at("t").get<double>(), d);
+    read_files(csv_path, fields_path, run.time(), d);
+    std::ifstream in(csv_path);  // ... and those rows as they were written
+    std::string line;
+    std::getline(in, line);
+    for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k)
+      kept_rows.push_back(line);
+    read_plug(fs::path(dir) / "plug.csv", run.time(), d);
     if (ck.contains("inlet_after_event")) d.inlet_after_event = ck.at("inlet_after_event").get<double>();
   } else {
     d.eps0 = run.packing().eps0;
-  }
-  double eps_ref = std::numeric_limits<double>::quiet_NaN();
-  if (hooks.inlet_from_bed) {
-    eps_ref = resume ? ck.at("eps_ref").get<double>() : run.sample().eps_bed;
-    const auto schedule = hooks.inlet_from_bed(eps_ref);
-    run.set_inlet(resume ? schedule_from(schedule, offset + run.time()) : schedule);
+    if (o.checkpoint_every_s > 0) run.save_packed_bed(dir);
+    if (hooks.inlet_from_bed) {  // the levels from the packed bed (a resume has them already)
+      eps_ref = run.sample().eps_bed;
+      run.set_inlet(hooks.inlet_from_bed(eps_ref));
+    }
   }
   d.n_particles = static_cast<int>(run.dem().size());
   // Rewrite the files with what is kept, then append.
   std::ofstream csv(csv_path), fcsv(fields_path);
   csv.precision(10);
   fcsv.precision(8);
-  csv << "t,U_in,bed_height,eps_bed,eps_std,pressure_drop,top_particles_height\n";
-  auto write_row = [&](const Row& r) {
-    csv << r.t << ',' << r.U_in << ',' << r.H << ',' << r.eps_bed << ',' << r.eps_std << ','
-        << r.dp << ',' << r.H_top << '\n';
-  };
-  for (const auto& r : d.rows) write_row(r);
+  write_timeseries_header(csv);
+  for (const auto& line : kept_rows) csv << line << '\n';
   auto write_field = [&](const VoidageField& f) {
-    fcsv << f.t << ',' << f.nx << ',' << f.ny << ',' << f.dx << ',' << f.dy;
-    for (double e : f.eps) fcsv << ',' << e;
+    fcsv << exact(f.t) << ',' << f.nx << ',' << f.ny << ',' << exact(f.dx) << ',' << exact(f.dy);
+    for (double e : f.eps) fcsv << ',' << exact(e);
     fcsv << '\n';
   };
   for (const auto& f : d.fields) write_field(f);
   std::ofstream pcsv;
   auto write_plug = [&](const PlugRow& r) {
-    pcsv << r.t << ',' << r.members << ',' << r.volume << ',' << r.phi_interior << ','
-         << r.thickness << '\n';
+    pcsv << exact(r.t) << ',' << r.members << ',' << exact(r.volume) << ','
+         << exact(r.phi_interior) << ',' << exact(r.thickness) << '\n';
   };
   if (hooks.track_plug) {
     pcsv.open(fs::path(dir) / "plug.csv");
@@ -643,22 +630,14 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   bool event_done = !std::isnan(d.inlet_after_event);
   const int nx = s.integer("fluid.nx"), ny = s.integer("fluid.ny");
   const double dx = s.number("box.width") / nx, dy = s.number("box.height") / ny;
-  std::vector<double> top;
-  const std::size_t n_top = static_cast<std::size_t>(
-      std::max(1.0, std::round(s.number("box.width") / s.number("material.d"))));
   auto record = [&] {
     const Sample smp = run.sample();
-    const double t = offset + run.time();
+    const double t = run.time();
     Row r{t, smp.U_in, smp.bed_height, smp.eps_bed, smp.eps_std, smp.pressure_drop};
+    r.H_top = smp.top_particles_height;
     const auto& p = run.dem().particles();
-    top.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) top[i] = p.y[i] + p.radius[i];
-    const std::size_t m = std::min(top.size(), n_top);
-    std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(m - 1), top.end(),
-                     std::greater<double>());
-    for (std::size_t i = 0; i < m; ++i) r.H_top += top[i] / double(m);
     d.rows.push_back(r);
-    write_row(r);
+    write_timeseries_row(csv, smp);
     if (t >= fields_from - 1e-12) {
       d.fields.push_back({nx, ny, dx, dy, t, run.voidage()});
       write_field(d.fields.back());
@@ -679,15 +658,15 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   if (!resume) record();
   const auto t_run = Clock::now();
   auto last_ck = Clock::now(), last_progress = Clock::now();
-  const double t_start = offset + run.time();
+  const double t_start = run.time();
   const int n_steps = static_cast<int>(std::llround(spec.duration / interval));
-  int k = static_cast<int>(std::llround((offset + run.time()) / interval));
+  int k = static_cast<int>(std::llround((run.time()) / interval));
   for (++k; k <= n_steps; ++k) {
-    run.advance_to(k * interval - offset);
+    run.advance_to(k * interval);
     record();
     if (hooks.done && hooks.done(d)) break;
     const auto now = Clock::now();
-    const double t = offset + run.time();
+    const double t = run.time();
     if (o.verbose && std::chrono::duration<double>(now - last_progress).count() > 30) {
       const double wall = std::chrono::duration<double>(now - t_run).count();
       const double speed = (t - t_start) / std::max(wall, 1e-9);
@@ -696,18 +675,22 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
       std::fflush(stdout);
       last_progress = now;
     }
-    if (o.checkpoint_every_s > 0 &&
-        std::chrono::duration<double>(now - last_ck).count() > o.checkpoint_every_s) {
+    const bool interrupt = o.stop_at >= 0 && t >= o.stop_at - 1e-12;
+    if (interrupt || (o.checkpoint_every_s > 0 &&
+                      std::chrono::duration<double>(now - last_ck).count() > o.checkpoint_every_s)) {
       csv.flush();
       fcsv.flush();
       if (pcsv.is_open()) pcsv.flush();
-      run.dem().save_checkpoint(ck_bin.string());
-      json ckj{{"t", t}, {"eps0", d.eps0}, {"coupling_interval", run.coupling_interval()}};
+      run.save_checkpoint(dir);
+      json ckj{{"t", t}, {"eps0", d.eps0}};
       if (event_done) ckj["inlet_after_event"] = d.inlet_after_event;
       if (std::isfinite(eps_ref)) ckj["eps_ref"] = eps_ref;
-      std::ofstream(ck_json) << ckj.dump(2);
+      std::ofstream(case_state) << ckj.dump(2);
       last_ck = now;
     }
+    if (interrupt)
+      throw CaseInterrupted(spec.name + ": stopped at t = " + str(t) +
+                            " s after its checkpoint (CaseOptions::stop_at)");
   }
   d.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto& sum = run.summary();
@@ -726,18 +709,18 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"E", s.number("particles.E")},
                     {"eps0", d.eps0},
                     {"packing_converged", run.packing().converged},
-                    {"simulated_s", offset + run.time()},
+                    {"simulated_s", run.time()},
                     {"coupling_interval_min", sum.coupling_interval_min},
                     {"wall_s", d.wall_s},
                     {"resumed_from", resume ? json(ck.at("t")) : json(nullptr)},
                     {"max_mass_balance", sum.max_mass_balance},
                     {"max_momentum_balance", sum.max_momentum_balance},
-                    // DEM steps taken after packing (since the resume, if resumed) x particles
+                    // DEM steps taken after packing (a resumed run's included) x particles
                     {"particle_steps", double(sum.dem_steps) * d.n_particles},
                     {"min_relaxation_time", std::isfinite(sum.min_relaxation_time)
                                                 ? json(sum.min_relaxation_time) : json(nullptr)},
                     {"overrides", spec.sets}};
-  if (resume) d.run_info["note"] = "resumed: particles from the DEM checkpoint, fluid re-initialised";
+  if (resume) d.run_info["note"] = "resumed from the run's checkpoint (bitwise the uninterrupted run)";
   return d;
 }
 

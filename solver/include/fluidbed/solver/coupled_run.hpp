@@ -122,6 +122,9 @@ class CoupledRun {
   /// output clock and the summary's counters, and the scene that ran). run() writes one at its
   /// end and every run.checkpoint_interval wall-clock seconds.
   void save_checkpoint(const std::string& dir) const;
+  /// Writes the packed bed (packed.ckpt, packed.json) to dir, for `run --from` and resumes;
+  /// only before the first step. run() does it when it starts at t = 0 with an output folder.
+  void save_packed_bed(const std::string& dir) const;
   /// Loads DIR/checkpoint/ into a run built from the same scene (every key but run.* must
   /// equal the checkpoint's, or it is refused naming the key); run_until() then continues
   /// bitwise as the uninterrupted run would have.
@@ -136,10 +139,6 @@ class CoupledRun {
   /// the clock carry on (a rain-down drops the velocity chosen from the packed plug). A fixed
   /// coupling.interval beyond the fluid's explicit limit at the new top velocity is refused.
   void set_inlet(const coupling::InletSchedule& inlet);
-  /// After the particles were replaced (dem().load_checkpoint): the voidage, its previous value
-  /// and the fluid (uniform flow of the inlet, hydrostatic pressure) from the new positions, so
-  /// the next fluid step sees no voidage jump from the old particles to the new.
-  void particles_replaced();
 
   const scene::Scene& scene() const { return scene_; }
   const theory::Material& material() const { return material_; }

@@ -1,5 +1,6 @@
 #pragma once
 // Numbers in messages: one formatting rule for every error and report text.
+#include <charconv>
 #include <sstream>
 #include <string>
 
@@ -11,6 +12,14 @@ inline std::string format_number(double x, int digits = 10) {
   s.precision(digits);
   s << x;
   return s.str();
+}
+
+/// The shortest text that reads back as exactly x (files that are read again: scene TOML,
+/// time series, so that a re-read or resumed analysis sees the same numbers bitwise).
+inline std::string format_exact(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace fluidbed::theory

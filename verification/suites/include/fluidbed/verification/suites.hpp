@@ -7,6 +7,7 @@
 #include <exception>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -121,6 +122,14 @@ struct CaseOptions {
   /// Re-score only: read timeseries.csv, fields.csv and the run info of an earlier case.json
   /// in the folder instead of running (scoring changes without new simulations).
   bool rescore = false;
+  /// Tests of the resume: stop the case at this run time [s] as a kill would, after writing
+  /// its checkpoint there, by throwing CaseInterrupted; < 0: run to the end.
+  double stop_at = -1;
+};
+
+/// Thrown by run_case at CaseOptions::stop_at.
+struct CaseInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 /// Runs one case into `dir` (timeseries.csv, fields, case.json) and returns case.json's content:
