@@ -64,3 +64,12 @@ void ensure_passive_wait(char** argv) {
 }
 
 }  // namespace fluidbed::parallel
+
+namespace fluidbed::parallel {
+
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+}
+
+}  // namespace fluidbed::parallel

@@ -127,6 +127,14 @@ std::vector<Param> build_table() {
              true, true),
       number("run.progress_interval", "s", 5.0, 0, 1e6, "wall-clock seconds between progress lines",
              false, true),
+      number("run.memory_limit", "B", 0, 0, 1e15,
+             "refuse a run whose estimated memory (particles, neighbour lists, fluid fields and "
+             "pressure matrix) exceeds this, before packing; 0: 80 % of the machine's memory",
+             true, true),
+      number("run.time_limit", "s", 86400, 0, 1e9,
+             "refuse a run whose estimated wall time for run.duration (200 ns per "
+             "particle-step) exceeds this, before packing; 0: no limit",
+             true, true),
       number("run.checkpoint_interval", "s", 600, 0, 1e6,
              "wall-clock seconds between checkpoints of a run with --out (DIR/checkpoint/, "
              "`run --resume DIR`); one is always written at the end; 0: only at the end",

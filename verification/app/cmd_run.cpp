@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -30,6 +31,23 @@ struct RunOptions {
   std::string from;
   std::string resume;
 };
+
+/// The output folder, created and written to before any packing: a run that cannot write its
+/// results is refused at once, not after minutes of packing.
+void require_writable(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const fs::path probe = fs::path(dir) / ".fluidbed-write-test";
+  {
+    std::ofstream f(probe);
+    f << "x";
+    if (ec || !f.good())
+      throw std::invalid_argument("--out " + dir + ": cannot write there" +
+                                  (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+  fs::remove(probe, ec);
+}
 
 int resume_run(const RunOptions& o) {
   // DIR's own scene, exactly what ran there; only run.* keys may change.
@@ -56,6 +74,7 @@ int resume_run(const RunOptions& o) {
         "exceed the time the run reached, " + theory::format_number(reached) + " s (got " +
         (o.duration ? theory::format_number(*o.duration) : std::string("none")) + ")");
   theory::require_in_range("--duration", *o.duration, reached, 1e6, "s");
+  require_writable(o.resume);
   CoupledRun run(s, !o.quiet, o.resume);
   run.load_checkpoint(o.resume);
   if (!o.quiet)
@@ -74,13 +93,15 @@ int run_scene(const RunOptions& o) {
   if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
   const double duration = o.duration ? *o.duration : s.number("run.duration");
   theory::require_in_range("--duration", duration, 0.0, 1e6, "s");
+  s.set_value("run.duration", duration, "--duration");  // what runs (the time estimate uses it)
+  if (!o.out.empty()) require_writable(o.out);
   CoupledRun run(s, !o.quiet, o.from);
   run.run(duration, o.out);
   return 0;
 }
 
 struct SceneOptions {
-  bool list = false, reference = false;
+  bool list = false, reference = false, output_reference = false;
   std::string print;
   std::vector<std::string> sets;
 };
@@ -88,6 +109,10 @@ struct SceneOptions {
 int scene_command_run(const SceneOptions& o) {
   if (o.reference) {
     std::cout << scene::reference_markdown();
+    return 0;
+  }
+  if (o.output_reference) {
+    std::cout << output_reference_markdown();
     return 0;
   }
   if (!o.print.empty()) {
@@ -134,6 +159,8 @@ Subcommand scene_command() {
             auto o = std::make_shared<SceneOptions>();
             sub.add_flag("--list", o->list, "list the shipped scenes (default)");
             sub.add_flag("--reference", o->reference, "print the scene-file reference (Markdown)");
+            sub.add_flag("--output-reference", o->output_reference,
+                         "print the run-folder reference: files, time-series columns, VTK fields");
             sub.add_option("--print", o->print, "print a scene with every key, as TOML");
             sub.add_option("--set", o->sets, "override keys before printing");
             return [o] { return scene_command_run(*o); };

@@ -7,6 +7,10 @@ add_test(NAME "cli:scene-reference-up-to-date"
          COMMAND ${CMAKE_COMMAND} -DFLUIDBED=$<TARGET_FILE:fluidbed>
                  -DREFERENCE=${CMAKE_SOURCE_DIR}/docs/scene-reference.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_reference.cmake)
+add_test(NAME "cli:output-reference-up-to-date"
+         COMMAND ${CMAKE_COMMAND} -DFLUIDBED=$<TARGET_FILE:fluidbed> -DFLAG=--output-reference
+                 -DREFERENCE=${CMAKE_SOURCE_DIR}/docs/output.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_reference.cmake)
 add_test(NAME "cli:scene-errors"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_errors.py $<TARGET_FILE:fluidbed>)
 # `fluidbed report DIR` on the report fixture (the generator itself is tested in reports/).

@@ -600,12 +600,14 @@ void FluidSolver::check_result() const {
     }
 }
 
-double FluidSolver::max_stable_dt(double U) const {
+double max_stable_dt(const FluidGrid& grid, const FluidProperties& props, double U) {
   // The explicit number of a particle-free face (eps = 1, B = 0) in a flow U along y; the
   // outlet face, whose momentum control volume is half a cell tall, is the strictest.
-  const double dx = grid_.dx(), dy = grid_.dy(), nu = props_.mu / props_.rho;
+  const double dx = grid.dx(), dy = grid.dy(), nu = props.mu / props.rho;
   return 1.0 / (std::abs(U) / (half * dy) + 2.0 * nu * (1.0 / (dx * dx) + 1.0 / (dy * dy)));
 }
+
+double FluidSolver::max_stable_dt(double U) const { return cfd::max_stable_dt(grid_, props_, U); }
 
 FluidStepReport FluidSolver::step(const FluidStepInput& in) {
   validate_input(in);

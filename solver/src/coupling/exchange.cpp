@@ -80,9 +80,9 @@ class ClosureExchange final : public Exchange {
     return L;
   }
 
-  double relaxation_time(double eps) const override {
+  double relaxation_time(double eps, double Re) const override {
     const double m_p = m_.rho_p * m_.volume();
-    return m_p / (3.0 * pi * m_.mu * m_.d * closure_.F(eps, 0.0) * eps);
+    return m_p / (3.0 * pi * m_.mu * m_.d * closure_.F(eps, Re) * eps);
   }
 
  private:

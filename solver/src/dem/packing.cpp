@@ -25,6 +25,14 @@ double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) *
 
 }  // namespace
 
+long long lattice_capacity(const DemConfig& c, double radius, double lattice_fill) {
+  const double d = 2.0 * radius;
+  const auto per_row = static_cast<long long>(std::floor(c.box_width / (min_spacing_diameters * d)));
+  const auto rows = static_cast<long long>(
+      std::floor(lattice_fill * c.box_height / (min_spacing_diameters * d)));
+  return std::max(per_row, 0LL) * std::max(rows, 0LL);
+}
+
 void place_lattice(DemSystem& sys, const PackingOptions& o) {
   const DemConfig& c = sys.config();
   if (o.n_particles <= 0) {

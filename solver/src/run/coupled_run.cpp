@@ -62,6 +62,22 @@ constexpr double adaptive_growth = 1.25;
 /// enough that the measure does not lock to rows (0.25 d and 0.5 d rows gave the same rise
 /// rates, 2.5 d fluid cells 30 % less), coarse enough that a row holds several particles.
 constexpr double surface_row_fraction = 0.25;
+/// Estimates of the checks before packing (preflight), deliberately on the high side:
+/// particles with their SoA fields and about 12 neighbour slots of 14 doubles [B];
+constexpr double estimated_bytes_per_particle = 2048;
+/// the fluid's fields, work arrays and pressure matrix per cell [B];
+constexpr double estimated_bytes_per_cell = 512;
+/// the Cholesky factor's fill per cell and per cell of the grid's narrow side [B];
+constexpr double estimated_factor_bytes_per_band_cell = 16;
+/// memory limit when run.memory_limit = 0, a fraction of the machine's physical memory [-];
+constexpr double default_memory_fraction = 0.8;
+/// cost of one coupled particle-step: the paper's water bed runs at 95-109 ns on one core
+/// (README), small beds cost more per particle [s].
+constexpr double estimated_seconds_per_particle_step = 200e-9;
+/// The loosest voidage a packed bed of spheres reaches (random loose packing is about 0.44,
+/// Onoda & Liniger 1990; 0.5 bounds it): the checks before packing use the relaxation time
+/// there, the largest a packed bed can have [-].
+constexpr double loosest_packed_voidage = 0.5;
 /// Rows with a solid fraction above this count as occupied (bed-height measure) [-].
 constexpr double occupied_phi = 1e-3;
 
@@ -137,6 +153,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   cells_ = {scene_.integer("fluid.nx"), scene_.integer("fluid.ny"), cfg.box_width,
             cfg.box_height, cfg.box_depth, cfg.periodic_x};
   const double R = 0.5 * material_.d;
+  preflight(cfg);  // before anything is allocated or packed
   weights_ = std::make_unique<coupling::CellWeights>(
       cells_, coupling::parse_voidage_method(scene_.text("fluid.voidage_method")), R);
   const bool with_fluid = scene_.flag("fluid.enabled");
@@ -257,7 +274,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   summary_.scene = scene_.text("scene.name");
   summary_.dt_dem = cfg.dt;
   if (with_fluid) {
-    const double tau = exchange_->relaxation_time(std::max(packing_.eps0, floor));
+    const double tau = exchange_->relaxation_time(std::max(packing_.eps0, floor), 0.0);
     summary_.relaxation_time = tau;
     const int requested = scene_.integer("coupling.interval");
     interval_ = requested > 0
@@ -309,6 +326,104 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   bed_height();  // no reference held yet: measures the packed bed's own phi_ref
   surface_phi_ref_ = last_phi_ref_;
   if (verbose_) std::printf("%s\n", description().c_str());
+}
+
+void CoupledRun::preflight(const dem::DemConfig& cfg) const {
+  // Every limit that can be known from the scene alone, checked before any allocation or
+  // packing; each error names the key that causes it, its value and the allowed range.
+  const long long n = scene_.integer("particles.count");
+  const double R = 0.5 * material_.d, fill = scene_.number("packing.lattice_fill");
+  if (const long long cap = dem::lattice_capacity(cfg, R, fill); n > cap)
+    throw std::invalid_argument(
+        "particles.count = " + std::to_string(n) + " is outside the allowed range [1, " +
+        std::to_string(cap) + "] for this box: the initial lattice (spacing 1.05 material.d = " +
+        num(1.05 * material_.d) + " m over packing.lattice_fill = " + num(fill) +
+        " of box.height = " + num(cfg.box_height) + " m, box.width = " + num(cfg.box_width) +
+        " m) holds no more; widen or heighten the box");
+  // Memory: the particles and their neighbour lists, the fluid's fields and its pressure
+  // matrix (with the Cholesky factor's fill), estimated from the sizes.
+  const double cells = double(cells_.nx) * double(cells_.ny);
+  const double bytes = double(n) * estimated_bytes_per_particle +
+                       cells * (estimated_bytes_per_cell +
+                                estimated_factor_bytes_per_band_cell *
+                                    std::min(cells_.nx, cells_.ny));
+  const double memory_limit = scene_.number("run.memory_limit") > 0
+                                  ? scene_.number("run.memory_limit")
+                                  : default_memory_fraction * parallel::physical_memory_bytes();
+  if (bytes > memory_limit)
+    throw std::invalid_argument(
+        "estimated memory " + num(bytes / 1e9) + " GB for particles.count = " +
+        std::to_string(n) + " and fluid.nx x fluid.ny = " + std::to_string(cells_.nx) + " x " +
+        std::to_string(cells_.ny) + " cells is outside the allowed range [0, run.memory_limit = " +
+        num(memory_limit / 1e9) + " GB]" +
+        (scene_.number("run.memory_limit") > 0 ? "" : " (0: 80 % of this machine's memory)") +
+        "; set run.memory_limit (bytes) to lift it");
+  // Time: the run's particle-steps at a conservative cost per particle-step.
+  const double duration = scene_.number("run.duration");
+  const double seconds = double(n) * duration / cfg.dt * estimated_seconds_per_particle_step;
+  const double time_limit = scene_.number("run.time_limit");
+  if (time_limit > 0 && seconds > time_limit)
+    throw std::invalid_argument(
+        "estimated wall time " + num(seconds / 3600) + " h for particles.count = " +
+        std::to_string(n) + " over run.duration = " + num(duration) + " s at dem.dt = " +
+        num(cfg.dt) + " s (" + num(estimated_seconds_per_particle_step * 1e9) +
+        " ns per particle-step) is outside the allowed range [0, run.time_limit = " +
+        num(time_limit / 3600) + " h]; set run.time_limit (s; 0: no limit) to lift it");
+  if (!scene_.flag("fluid.enabled")) return;
+  // The fluid's explicit limit at the top inlet velocity: even one DEM step per fluid step
+  // must be within it.
+  const auto& vel = scene_.numbers("inlet.velocities");
+  const double U_max = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
+  const cfd::FluidGrid grid{cells_.nx, cells_.ny, cells_.width, cells_.height, cells_.depth,
+                            cells_.periodic_x};
+  const cfd::FluidProperties props{material_.rho_f, material_.mu};
+  const double dx = grid.dx(), dy = grid.dy();
+  const double viscous = 2.0 * material_.mu / material_.rho_f * (1.0 / (dx * dx) + 1.0 / (dy * dy));
+  if (viscous * cfg.dt > 1.0)
+    throw std::invalid_argument(
+        "material.mu = " + num(material_.mu) + " Pa s is outside the allowed range (0, " +
+        num(material_.rho_f / (2.0 * cfg.dt * (1.0 / (dx * dx) + 1.0 / (dy * dy)))) +
+        "] Pa s for these fluid cells (" + num(dx) + " x " + num(dy) + " m) and dem.dt = " +
+        num(cfg.dt) + " s: the fluid's explicit viscous limit; coarser cells (fluid.nx, "
+        "fluid.ny) or a smaller dem.dt");
+  if (cfg.dt > cfd::max_stable_dt(grid, props, U_max))
+    throw std::invalid_argument(
+        "inlet.velocities: the top velocity " + num(U_max) + " m/s is outside the allowed range "
+        "[0, " + num((1.0 / cfg.dt - viscous) * 0.5 * dy) + "] m/s for these fluid cells (" +
+        num(dx) + " x " + num(dy) + " m) and dem.dt = " + num(cfg.dt) +
+        " s: the fluid's explicit limit is below one DEM step; coarser cells or a smaller dem.dt");
+  // The drag held over one DEM step: dem.dt within the relaxation limits at the loosest
+  // packed voidage (the largest relaxation time a packed bed can have).
+  const auto exchange = coupling::make_exchange(scene_.text("fluid.closure"), material_);
+  const double max_fraction = scene_.number("coupling.max_relaxation_fraction");
+  const double tau_rest = exchange->relaxation_time(loosest_packed_voidage, 0.0);
+  if (cfg.dt > max_fraction * tau_rest)
+    throw std::invalid_argument(
+        "material.mu = " + num(material_.mu) + " Pa s with material.d = " + num(material_.d) +
+        " m and material.rho_p = " + num(material_.rho_p) + " kg/m^3 gives a particle "
+        "relaxation time of " + num(tau_rest) + " s (eps = " + num(loosest_packed_voidage) +
+        ", closure " + scene_.text("fluid.closure") + "), below dem.dt = " + num(cfg.dt) +
+        " s / coupling.max_relaxation_fraction = " + num(max_fraction) +
+        ": the drag held over one DEM step is unstable; allowed range material.mu <= about " +
+        num(material_.mu * max_fraction * tau_rest / cfg.dt) + " Pa s, or dem.dt <= " +
+        num(max_fraction * tau_rest) + " s");
+  const double Re_max = material_.rho_f * material_.d * U_max / material_.mu;
+  const double tau_fast = exchange->relaxation_time(loosest_packed_voidage, Re_max);
+  if (cfg.dt > explicit_drag_limit * tau_fast) {
+    double lo = 0, hi = U_max;  // the largest top velocity within the limit (tau falls with U)
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const double Re = material_.rho_f * material_.d * mid / material_.mu;
+      (cfg.dt > explicit_drag_limit * exchange->relaxation_time(loosest_packed_voidage, Re) ? hi
+                                                                                            : lo) = mid;
+    }
+    throw std::invalid_argument(
+        "inlet.velocities: the top velocity " + num(U_max) + " m/s is outside the allowed range "
+        "[0, " + num(lo) + "] m/s at dem.dt = " + num(cfg.dt) + " s: there the particle "
+        "relaxation time m/K is " + num(tau_fast) + " s (Re = " + num(Re_max) + ", closure " +
+        scene_.text("fluid.closure") + ") and the drag held over one DEM step diverges beyond "
+        "dem.dt = " + num(explicit_drag_limit) + " m/K; a smaller dem.dt");
+  }
 }
 
 std::string CoupledRun::description() const {
@@ -722,6 +837,49 @@ std::string sample_columns_markdown() {
   for (const auto& c : sample_columns())
     out += std::string("| `") + c.name + "` | " + c.unit + " | " + c.meaning + " |\n";
   return out;
+}
+
+std::string output_reference_markdown() {
+  return
+      "# Run-folder reference\n\n"
+      "Generated by `fluidbed scene --output-reference` from the column table in "
+      "`solver/src/run/coupled_run.cpp` (`sample_columns()`); a test checks that this file "
+      "matches it. Units are SI. `fluidbed run SCENE --out DIR` writes into DIR:\n\n"
+      "| file | what |\n|---|---|\n"
+      "| `scene.toml` | the scene that ran, every key, `run.duration` = the run's end time: "
+      "`fluidbed run DIR/scene.toml` runs it again, bitwise |\n"
+      "| `timeseries.csv` | one row every `run.output_interval` (columns below); `fluidbed verify` "
+      "cases write the same format |\n"
+      "| `summary.json` | counts, time steps, wall time, the packing, the stability report, the last "
+      "sample |\n"
+      "| `packed.ckpt`, `packed.json` | the packed bed and the keys that made it (`run --from DIR`) |\n"
+      "| `checkpoint/` | the run's whole state (`run --resume DIR --duration T`), written every "
+      "`run.checkpoint_interval` wall seconds and at the end |\n"
+      "| `particles_NNNNN.vtk`, `particles.pvd` | particle snapshots (legacy VTK, binary) and their "
+      "time series for ParaView |\n"
+      "| `fluid_NNNNN.vtk`, `fluid.pvd` | fluid snapshots on the cell grid, and their series |\n"
+      "| `plots/*.png` | written by `fluidbed plot DIR`: `history.png` (bed height, mean voidage, "
+      "pressure drop / bed weight against time), `voidage.png` (the last voidage field) |\n"
+      "\n## timeseries.csv\n\nTime `t` is run time: zero at the end of packing (DEM messages "
+      "during packing count settling time separately).\n\n" +
+      sample_columns_markdown() +
+      "\n## particles_NNNNN.vtk\n\nPOLYDATA, one vertex per particle, POINT_DATA:\n\n"
+      "| field | unit | meaning |\n|---|---|---|\n"
+      "| `id` | - | particle index, fixed for the run |\n"
+      "| `radius` | m | |\n"
+      "| `velocity` | m/s | |\n"
+      "| `angular_velocity` | rad/s | |\n"
+      "| `force` | N | total force of the last evaluation: contacts, gravity and the fluid |\n"
+      "| `fluid_force` | N | drag and pressure-gradient force of the fluid, held over the fluid "
+      "step |\n"
+      "\n## fluid_NNNNN.vtk\n\nSTRUCTURED_POINTS, one cell per fluid cell (one layer in z), "
+      "CELL_DATA:\n\n"
+      "| field | unit | meaning |\n|---|---|---|\n"
+      "| `voidage` | - | cell voidage, within [fluid.eps_floor, fluid.eps_ceiling] |\n"
+      "| `pressure` | Pa | full pressure at the cell centre, hydrostatic included; p = 0 at the "
+      "outlet face |\n"
+      "| `interstitial_velocity` | m/s | fluid velocity at the cell centre (not superficial: "
+      "multiply by `voidage` for eps u) |\n";
 }
 
 void write_timeseries_header(std::ostream& out) {

@@ -91,6 +91,8 @@ struct SampleColumn {
 const std::vector<SampleColumn>& sample_columns();
 /// The column table as Markdown (docs/output.md is generated from it).
 std::string sample_columns_markdown();
+/// The run-folder reference (docs/output.md): the files, the columns, the VTK fields.
+std::string output_reference_markdown();
 void write_timeseries_header(std::ostream& out);
 void write_timeseries_row(std::ostream& out, const Sample& s);
 
@@ -167,6 +169,9 @@ class CoupledRun {
 
  private:
   void interval_step();
+  /// The limits known from the scene alone (lattice capacity, memory, time, the fluid's and
+  /// the drag's explicit limits at one DEM step), before any allocation or packing.
+  void preflight(const dem::DemConfig& cfg) const;
   void check_contacts_in_run() const;
   /// Automatic interval: the next interval from the last fluid step's explicit-stable dt and
   /// smallest particle relaxation time, at most nominal_interval_.

@@ -18,6 +18,8 @@ inline constexpr std::int64_t min_items = 4096;
 /// chosen (/proc/loadavg), at least 1.
 void set_max_threads(int threads);
 int max_threads();
+/// Physical memory of this machine [B] (sysconf; 0 if unknown).
+double physical_memory_bytes();
 /// The automatic count, as described above (re-read at each call).
 int automatic_threads();
 

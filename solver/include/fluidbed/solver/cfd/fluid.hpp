@@ -164,6 +164,11 @@ inline constexpr double mass_balance_target = 1e-11;
 /// Velocities above this are declared absurd (a diverged step) [m/s].
 inline constexpr double max_plausible_velocity = 1e3;
 
+/// The largest dt at which a particle-free face in a flow U along y keeps the explicit number
+/// <= 1: 1 / (|U| / (dy/2) + 2 nu (1/dx^2 + 1/dy^2)), the outlet face's half cell the
+/// strictest [s]. Needs no solver: the checks before packing use it.
+double max_stable_dt(const FluidGrid& grid, const FluidProperties& props, double U);
+
 class FluidSolver {
  public:
   FluidSolver(FluidGrid grid, FluidProperties props, SideWall side_wall,

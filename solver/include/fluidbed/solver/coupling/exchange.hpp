@@ -59,8 +59,9 @@ class Exchange {
   /// Step 3: sets p.fx_ext, fy_ext, fz_ext from the new fluid fields; returns the ledger.
   virtual ExchangeLedger apply_forces(dem::Particles& p, const CellWeights& w,
                                       const CellFields& f) = 0;
-  /// m_i / K_i of a particle at rest in fluid at rest at voidage eps (for choosing N).
-  virtual double relaxation_time(double eps) const = 0;
+  /// m_i / K_i of a particle at voidage eps and particle Reynolds number Re (0: at rest in
+  /// fluid at rest; for choosing N and for the limits checked before packing).
+  virtual double relaxation_time(double eps, double Re) const = 0;
 };
 
 /// Builds the exchange for a registered closure (throws on an unknown name).

@@ -12,6 +12,7 @@
 namespace fluidbed::dem {
 
 class DemSystem;
+struct DemConfig;
 
 struct PackingOptions {
   int n_particles = 0;
@@ -41,6 +42,9 @@ struct PackingOptions {
 /// random velocities; planar mode z = 0, full3d z = 0 with a random z velocity as well.
 /// Throws std::invalid_argument if they do not fit.
 void place_lattice(DemSystem& system, const PackingOptions& options);
+/// How many particles of this radius the initial lattice holds in the box of `config` (its
+/// spacing is 1.05 d, over lattice_fill of the height); place_lattice refuses more.
+long long lattice_capacity(const DemConfig& config, double radius, double lattice_fill);
 
 struct PackingResult {
   double settle_time = 0;        ///< [s]
