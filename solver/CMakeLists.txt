@@ -6,7 +6,8 @@ target_link_libraries(fluidbed_solver PUBLIC fluidbed_theory Eigen3::Eigen OpenM
 
 # DEM unit tests (Catch2 v2).
 if(BUILD_TESTING)
-  add_executable(dem_unit_tests tests/main.cpp tests/test_contact_models.cpp tests/test_system.cpp)
+  add_executable(dem_unit_tests tests/main.cpp tests/test_contact_models.cpp tests/test_system.cpp
+                                tests/test_scene.cpp)
   target_link_libraries(dem_unit_tests PRIVATE fluidbed_solver Catch2::Catch2)
   catch_discover_tests(dem_unit_tests TEST_PREFIX "dem:")
 endif()

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace fluidbed::scene {
 
@@ -26,50 +27,96 @@ std::vector<std::string> closure_names() {
   return v;
 }
 
-Param number(std::string key, std::string unit, double def, double lo, double hi,
-             std::string doc, bool lo_incl = true, bool hi_incl = true) {
-  return {std::move(key), Type::number, std::move(unit), def, lo, hi, lo_incl, hi_incl, {},
-          std::move(doc)};
+/// A typed field of Config and its key: FIELD(fluid, nx) is fluid.nx, stored in
+/// Config::fluid.nx (the key is the field's name, spelt once).
+struct Field {
+  std::string key;
+  std::function<Value(const Config&)> get;
+  std::function<void(Config&, const Value&)> put;
+};
+
+template <class T>
+Value to_value(const T& x) {
+  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string> ||
+                std::is_same_v<T, std::vector<double>>)
+    return x;
+  else
+    return static_cast<double>(x);
 }
-Param integer(std::string key, double def, double lo, double hi, std::string doc) {
-  return {std::move(key), Type::integer, "-", def, lo, hi, true, true, {}, std::move(doc)};
+
+template <class T>
+T from_value(const Value& v) {
+  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string> ||
+                std::is_same_v<T, std::vector<double>>)
+    return std::get<T>(v);
+  else
+    return static_cast<T>(std::get<double>(v));
 }
-Param flag(std::string key, bool def, std::string doc) {
-  return {std::move(key), Type::boolean, "-", def, 0, 0, true, true, {}, std::move(doc)};
+
+template <class S, class T>
+Field field(S Config::*section, T S::*member, std::string key) {
+  return {std::move(key), [=](const Config& c) { return to_value(c.*section.*member); },
+          [=](Config& c, const Value& v) { c.*section.*member = from_value<T>(v); }};
 }
-Param text(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
-  return {std::move(key), Type::text, "-", std::move(def), 0, 0, true, true, std::move(choices),
-          std::move(doc)};
+
+#define FIELD(section, name) \
+  field(&Config::section, &decltype(Config::section)::name, #section "." #name)
+
+Param row(Field f, Type type, std::string unit, Value def, double lo, double hi, bool lo_incl,
+          bool hi_incl, std::vector<std::string> choices, std::string doc) {
+  return {std::move(f.key), type,    std::move(unit),    std::move(def),  lo,
+          hi,               lo_incl, hi_incl,            std::move(choices), std::move(doc),
+          std::move(f.get), std::move(f.put)};
+}
+Param number(Field f, std::string unit, double def, double lo, double hi, std::string doc,
+             bool lo_incl = true, bool hi_incl = true) {
+  return row(std::move(f), Type::number, std::move(unit), def, lo, hi, lo_incl, hi_incl, {},
+             std::move(doc));
+}
+Param integer(Field f, double def, double lo, double hi, std::string doc) {
+  return row(std::move(f), Type::integer, "-", def, lo, hi, true, true, {}, std::move(doc));
+}
+Param flag(Field f, bool def, std::string doc) {
+  return row(std::move(f), Type::boolean, "-", def, 0, 0, true, true, {}, std::move(doc));
+}
+Param text(Field f, std::string def, std::vector<std::string> choices, std::string doc) {
+  return row(std::move(f), Type::text, "-", std::move(def), 0, 0, true, true, std::move(choices),
+             std::move(doc));
+}
+Param numbers(Field f, std::string unit, std::vector<double> def, double lo, double hi,
+              std::string doc) {
+  return row(std::move(f), Type::numbers, std::move(unit), std::move(def), lo, hi, true, true, {},
+             std::move(doc));
 }
 
 std::vector<Param> build_table() {
   const auto& glass = theory::preset("glass-water").material;
   std::vector<Param> t{
-      text("scene.name", "custom", {}, "name of the scene, recorded in every result"),
-      text("scene.description", "", {}, "one line describing the scene"),
-      number("material.d", "m", glass.d, 0, 0.1, "particle diameter", false, true),
-      number("material.rho_p", "kg/m^3", glass.rho_p, 0, 1e5,
+      text(FIELD(scene, name), "custom", {}, "name of the scene, recorded in every result"),
+      text(FIELD(scene, description), "", {}, "one line describing the scene"),
+      number(FIELD(material, d), "m", glass.d, 0, 0.1, "particle diameter", false, true),
+      number(FIELD(material, rho_p), "kg/m^3", glass.rho_p, 0, 1e5,
              "particle density; must exceed material.rho_f", false, false),
-      number("material.rho_f", "kg/m^3", glass.rho_f, 0, 1e5, "fluid density", false, false),
-      number("material.mu", "Pa s", glass.mu, 0, 10, "fluid dynamic viscosity", false, true),
-      integer("particles.count", 15000, 1, 1e7, "number of particles"),
-      integer("particles.seed", 1, 0, 4294967295.0, "seed of the initial random velocities"),
-      text("particles.mode", "planar", {"planar", "full3d"},
+      number(FIELD(material, rho_f), "kg/m^3", glass.rho_f, 0, 1e5, "fluid density", false, false),
+      number(FIELD(material, mu), "Pa s", glass.mu, 0, 10, "fluid dynamic viscosity", false, true),
+      integer(FIELD(particles, count), 15000, 1, 1e7, "number of particles"),
+      integer(FIELD(particles, seed), 1, 0, 4294967295.0, "seed of the initial random velocities"),
+      text(FIELD(particles, mode), "planar", {"planar", "full3d"},
            "planar: z locked, rotation about z only (the fast path); full3d: 3D motion between "
            "front and back walls one depth apart"),
-      number("particles.E", "Pa", 1e8, 0, 1e12, "particle Young's modulus", false, true),
-      number("particles.nu", "-", 0.25, 0, 0.5, "particle Poisson ratio", true, false),
-      flag("particles.frozen", false,
+      number(FIELD(particles, E), "Pa", 1e8, 0, 1e12, "particle Young's modulus", false, true),
+      number(FIELD(particles, nu), "-", 0.25, 0, 0.5, "particle Poisson ratio", true, false),
+      flag(FIELD(particles, frozen), false,
            "hold the particles fixed after packing (fixed-bed runs: the fluid moves alone)"),
-      number("packing.ke_ratio", "-", 1e-4, 0, 1,
+      number(FIELD(packing, ke_ratio), "-", 1e-4, 0, 1,
              "settled when the mean kinetic energy per particle < ke_ratio m g d", false, true),
-      number("packing.max_time", "s", 5.0, 0, 1e3, "settling time limit", false, true),
-      number("packing.lattice_fill", "-", 0.98, 0, 1,
+      number(FIELD(packing, max_time), "s", 5.0, 0, 1e3, "settling time limit", false, true),
+      number(FIELD(packing, lattice_fill), "-", 0.98, 0, 1,
              "fraction of the box height the initial lattice may use (lower: shorter fall)",
              false, true),
-      number("packing.random_speed", "m/s", 0.05, 0, 10,
+      number(FIELD(packing, random_speed), "m/s", 0.05, 0, 10,
              "initial velocity components uniform in +- random_speed", true, true),
-      flag("packing.allow_unsettled", false,
+      flag(FIELD(packing, allow_unsettled), false,
            "carry on when settling reaches packing.max_time before the bed is at rest (a dilute "
            "start, a resume that loads its particles); false: that is an error"),
   };
@@ -77,69 +124,79 @@ std::vector<Param> build_table() {
     for (const auto& spec : dem::dem_param_specs()) {
       const std::string key = dem_scene_key(spec.key);
       if (key.empty() || (key.rfind("box.", 0) == 0) != box) continue;
-      t.push_back(number(key, std::string(spec.unit), spec.default_value, spec.min, spec.max,
-                         std::string(spec.doc), spec.min_inclusive, spec.max_inclusive));
+      // The box extents live in [box] (Config::box), the rest in [dem] (Config::dem, the
+      // DEM's own struct, through the spec's member pointer).
+      Field f{key, {}, {}};
+      if (key == "box.width") f = FIELD(box, width);
+      else if (key == "box.height") f = FIELD(box, height);
+      else if (key == "box.depth") f = FIELD(box, depth);
+      else if (box) throw std::logic_error("scene table: no [box] field for " + key);
+      else
+        f = {key, [m = spec.member](const Config& c) { return Value(c.dem.*m); },
+             [m = spec.member](Config& c, const Value& v) { c.dem.*m = std::get<double>(v); }};
+      t.push_back(number(std::move(f), std::string(spec.unit), spec.default_value, spec.min,
+                         spec.max, std::string(spec.doc), spec.min_inclusive, spec.max_inclusive));
     }
   };
   add_dem_rows(true);
   for (auto& row : std::vector<Param>{
-      flag("box.periodic_x", false, "periodic across the width instead of side walls"),
-      flag("box.top_grid", true, "porous top grid at the box top: stops particles, not fluid"),
-      flag("dem.allow_unstable_dt", false,
+      flag(FIELD(box, periodic_x), false, "periodic across the width instead of side walls"),
+      flag(FIELD(box, top_grid), true, "porous top grid at the box top: stops particles, not fluid"),
+      flag(FIELD(dem, allow_unstable_dt), false,
            "start even when dem.dt exceeds the packed bed's contact stability limit; the run "
            "still stops where its contacts exceed the limit (stability studies)"),
        })
     t.push_back(std::move(row));
   add_dem_rows(false);
   for (auto& row : std::vector<Param>{
-      flag("fluid.enabled", true, "couple the fluid; false runs the DEM alone"),
-      integer("fluid.nx", 36, 1, 4096, "fluid cells across the width (1: a 1D column)"),
-      integer("fluid.ny", 100, 1, 65536, "fluid cells along the height"),
-      text("fluid.side_wall", "free-slip", {"free-slip", "no-slip"},
+      flag(FIELD(fluid, enabled), true, "couple the fluid; false runs the DEM alone"),
+      integer(FIELD(fluid, nx), 36, 1, 4096, "fluid cells across the width (1: a 1D column)"),
+      integer(FIELD(fluid, ny), 100, 1, 65536, "fluid cells along the height"),
+      text(FIELD(fluid, side_wall), "free-slip", {"free-slip", "no-slip"},
            "fluid condition on the side walls (ignored when box.periodic_x)"),
-      text("fluid.closure", "difelice", closure_names(), "drag closure (theory registry)"),
-      text("fluid.voidage_method", "exact", {"exact", "kernel"},
+      text(FIELD(fluid, closure), "difelice", closure_names(), "drag closure (theory registry)"),
+      text(FIELD(fluid, voidage_method), "exact", {"exact", "kernel"},
            "particle-to-cell weights: exact sphere-cell volumes, or a linear-hat kernel"),
-      number("fluid.eps_floor", "-", 0.25, 0, 1, "lower limit of the cell voidage", false, false),
-      number("fluid.eps_ceiling", "-", 1.0, 0, 1, "upper limit of the cell voidage", false, true),
-      integer("coupling.interval", 0, 0, 1e6,
+      number(FIELD(fluid, eps_floor), "-", 0.25, 0, 1, "lower limit of the cell voidage", false, false),
+      number(FIELD(fluid, eps_ceiling), "-", 1.0, 0, 1, "upper limit of the cell voidage", false, true),
+      integer(FIELD(coupling, interval), 0, 0, 1e6,
               "DEM steps per fluid step; 0: automatic, starting at coupling.relaxation_fraction "
               "times the particle relaxation time at the packed voidage, at most 0.9 x the "
               "fluid's clear-fluid explicit limit (convection at the top inlet velocity, viscous "
               "diffusion), then at every fluid step at most 0.8 x the dt where the last step's "
               "explicit number reaches 1 and at most the smallest particle relaxation time"),
-      number("coupling.relaxation_fraction", "-", 0.2, 0, 1,
+      number(FIELD(coupling, relaxation_fraction), "-", 0.2, 0, 1,
              "dt_cfd as a fraction of the particle relaxation time (automatic interval)", false,
              true),
-      number("coupling.max_relaxation_fraction", "-", 1.0, 0, 2,
+      number(FIELD(coupling, max_relaxation_fraction), "-", 1.0, 0, 2,
              "refuse dt_cfd above this fraction of the relaxation time (explicit drag on the "
              "particles over a fluid step is unstable beyond 2)", false, true),
-      text("inlet.profile", "step", {"step", "ramp"},
+      text(FIELD(inlet, profile), "step", {"step", "ramp"},
            "inlet schedule: hold each velocity from its time (step) or interpolate (ramp)"),
-      {"inlet.times", Type::numbers, "s", std::vector<double>{0.0}, 0, 1e6, true, true, {},
-       "times of the inlet schedule points, increasing, the first 0"},
-      {"inlet.velocities", Type::numbers, "m/s", std::vector<double>{1.2e-3}, 0, 100, true, true,
-       {}, "superficial inlet velocities at inlet.times"},
-      number("run.duration", "s", 1.0, 0, 1e6, "simulated time after packing", true, true),
-      number("run.output_interval", "s", 1e-2, 0, 1e6, "time-series sampling interval", false,
+      numbers(FIELD(inlet, times), "s", {0.0}, 0, 1e6,
+              "times of the inlet schedule points, increasing, the first 0"),
+      numbers(FIELD(inlet, velocities), "m/s", {1.2e-3}, 0, 100,
+              "superficial inlet velocities at inlet.times"),
+      number(FIELD(run, duration), "s", 1.0, 0, 1e6, "simulated time after packing", true, true),
+      number(FIELD(run, output_interval), "s", 1e-2, 0, 1e6, "time-series sampling interval", false,
              true),
-      number("run.snapshot_interval", "s", 0, 0, 1e6, "VTK snapshot interval; 0: first and last",
+      number(FIELD(run, snapshot_interval), "s", 0, 0, 1e6, "VTK snapshot interval; 0: first and last",
              true, true),
-      number("run.progress_interval", "s", 5.0, 0, 1e6, "wall-clock seconds between progress lines",
+      number(FIELD(run, progress_interval), "s", 5.0, 0, 1e6, "wall-clock seconds between progress lines",
              false, true),
-      number("run.memory_limit", "B", 0, 0, 1e15,
+      number(FIELD(run, memory_limit), "B", 0, 0, 1e15,
              "refuse a run whose estimated memory (particles, neighbour lists, fluid fields and "
              "pressure matrix) exceeds this, before packing; 0: 80 % of the machine's memory",
              true, true),
-      number("run.time_limit", "s", 86400, 0, 1e9,
+      number(FIELD(run, time_limit), "s", 86400, 0, 1e9,
              "refuse a run whose estimated wall time for run.duration (200 ns per "
              "particle-step) exceeds this, before packing; 0: no limit",
              true, true),
-      number("run.checkpoint_interval", "s", 600, 0, 1e6,
+      number(FIELD(run, checkpoint_interval), "s", 600, 0, 1e6,
              "wall-clock seconds between checkpoints of a run with --out (DIR/checkpoint/, "
              "`run --resume DIR`); one is always written at the end; 0: only at the end",
              true, true),
-      integer("run.threads", 0, 0, 1024,
+      integer(FIELD(run, threads), 0, 0, 1024,
               "threads for the particle loops; 0: automatic (the free cores at the start, one "
               "below 4096 particles, where threads cost more than they save); --threads sets it"),
        })
@@ -235,7 +292,25 @@ const Param& param(std::string_view key) {
 }
 
 Scene::Scene() {
-  for (const auto& p : params()) values_[p.key] = p.default_value;
+  for (const auto& p : params()) p.put(config_, p.default_value);
+}
+
+Value Scene::value(const std::string& key) const { return param(key).get(config_); }
+
+theory::Material material(const Config& c) {
+  return {c.material.d, c.material.rho_p, c.material.rho_f, c.material.mu};
+}
+
+dem::DemConfig dem_config(const Config& s) {
+  dem::DemConfig c = s.dem;
+  c.box_width = s.box.width;
+  c.box_height = s.box.height;
+  c.box_depth = s.box.depth;
+  c.periodic_x = s.box.periodic_x;
+  c.top_grid = s.box.top_grid;
+  c.mode = s.particles.mode == "planar" ? dem::Mode::planar : dem::Mode::full3d;
+  c.species = {dem::Species{s.material.rho_p, s.particles.E, s.particles.nu}};
+  return c;
 }
 
 void Scene::set_value(const std::string& key, const Value& v, const std::string& source) {
@@ -269,7 +344,7 @@ void Scene::set_value(const std::string& key, const Value& v, const std::string&
       break;
     }
   }
-  values_[key] = stored;
+  p.put(config_, stored);
 }
 
 Scene Scene::from_toml(std::string_view text_in, const std::string& source) {
@@ -399,18 +474,8 @@ void Scene::set(std::string_view assignment) {
   }
 }
 
-double Scene::number(const std::string& key) const { return std::get<double>(values_.at(param(key).key)); }
-int Scene::integer(const std::string& key) const { return static_cast<int>(number(key)); }
-bool Scene::flag(const std::string& key) const { return std::get<bool>(values_.at(param(key).key)); }
-const std::string& Scene::text(const std::string& key) const {
-  return std::get<std::string>(values_.at(param(key).key));
-}
-const std::vector<double>& Scene::numbers(const std::string& key) const {
-  return std::get<std::vector<double>>(values_.at(param(key).key));
-}
-
 std::string Scene::value_text(const std::string& key) const {
-  return fluidbed::scene::value_text(values_.at(param(key).key));
+  return fluidbed::scene::value_text(value(key));
 }
 
 std::string Scene::to_toml() const {
@@ -421,7 +486,7 @@ std::string Scene::to_toml() const {
       out += (section.empty() ? "" : "\n") + std::string("[") + sec + "]\n";
       section = sec;
     }
-    out += p.key.substr(p.key.find('.') + 1) + " = " + fluidbed::scene::value_text(values_.at(p.key)) + "\n";
+    out += p.key.substr(p.key.find('.') + 1) + " = " + fluidbed::scene::value_text(p.get(config_)) + "\n";
   }
   return out;
 }

@@ -59,7 +59,7 @@ int resume_run(const RunOptions& o) {
   if (!std::filesystem::exists(scene_file))
     throw std::invalid_argument("--resume " + o.resume + ": not a run folder (no scene.toml)");
   scene::Scene s = scene::Scene::from_file(scene_file);
-  const double reached = s.number("run.duration");
+  const double reached = s.config().run.duration;
   for (const auto& a : o.sets) {
     if (a.rfind("run.", 0) != 0)
       throw std::invalid_argument("--resume: --set " + a +
@@ -91,7 +91,7 @@ int run_scene(const RunOptions& o) {
   scene::Scene s = scene::Scene::named(o.scene);
   for (const auto& a : o.sets) s.set(a);
   if (o.threads) s.set("run.threads=" + std::to_string(*o.threads));
-  const double duration = o.duration ? *o.duration : s.number("run.duration");
+  const double duration = o.duration ? *o.duration : s.config().run.duration;
   theory::require_in_range("--duration", duration, 0.0, 1e6, "s");
   s.set_value("run.duration", duration, "--duration");  // what runs (the time estimate uses it)
   if (!o.out.empty()) require_writable(o.out);
@@ -123,7 +123,7 @@ int scene_command_run(const SceneOptions& o) {
   }
   for (const auto& n : scene::Scene::shipped()) {
     const auto s = scene::Scene::named(n);
-    std::printf("%-16s %s\n", n.c_str(), s.text("scene.description").c_str());
+    std::printf("%-16s %s\n", n.c_str(), s.config().scene.description.c_str());
   }
   return 0;
 }

@@ -153,8 +153,7 @@ void write_theory(const fs::path& out, const json& runs, const std::string& clos
   fs::create_directories(out / "theory");
   for (const auto& [scene_name, e] : eps0) {
     const auto s = scene::Scene::named(scene_name);
-    const theory::Material m{s.number("material.d"), s.number("material.rho_p"),
-                             s.number("material.rho_f"), s.number("material.mu")};
+    const theory::Material m = scene::material(s.config());
     auto j = theory_json(m, "scene " + scene_name,
                          closure.empty() ? closures[scene_name] : closure, e.first / e.second,
                          curve_points);

@@ -42,6 +42,25 @@ expect_error(["run", "water-glass", "--set", "box.width=1e-9"], "box.width = 1e-
 expect_error(["rnu", "water-glass"], "'rnu' is not a subcommand", "did you mean 'run'?")
 expect_error(["frobnicate"], "'frobnicate' is not a subcommand", "subcommands: ")
 
+# Cross-key limits, each blamed on the key that causes it (before packing, within seconds).
+SMALL = ["--set", "particles.count=200", "--set", "box.width=0.003", "--set", "box.height=0.012",
+         "--set", "fluid.nx=3", "--set", "fluid.ny=24", "--duration", "0.01"]
+expect_error(["run", "water-glass", *SMALL, "--set", "inlet.velocities=[100]"],
+             "inlet.velocities: the top velocity 100 m/s is outside the allowed range [0, 83.3")
+expect_error(["run", "water-glass", *SMALL, "--set", "material.mu=10"],
+             "material.mu = 10 Pa s", "allowed range material.mu <= about 0.29")
+expect_error(["run", "water-glass", *SMALL, "--set", "fluid.nx=4096", "--set", "fluid.ny=65536"],
+             "estimated memory", "fluid.nx x fluid.ny = 4096 x 65536", "run.memory_limit")
+expect_error(["run", "water-glass", "--set", "particles.count=10000000", "--set", "box.width=1",
+              "--set", "box.height=1", "--set", "run.memory_limit=1e12", "--duration", "1"],
+             "estimated wall time", "particles.count = 10000000", "run.time_limit = 24 h")
+expect_error(["run", "water-glass", *SMALL, "--set", "particles.count=2000"],
+             "particles.count = 2000 is outside the allowed range [1, 770]", "box.width")
+expect_error(["run", "water-glass", *SMALL, "--out", "/proc/fluidbed-cannot-write"],
+             "--out /proc/fluidbed-cannot-write: cannot write there")
+expect_error(["run", "--resume", "/nonexistent-run", "--duration", "1"],
+             "--resume /nonexistent-run: not a run folder")
+
 
 def expect_print(args, *needles):
     """A command that must succeed and print every needle (the TOML spellings of --set)."""

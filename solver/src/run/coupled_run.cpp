@@ -83,19 +83,6 @@ constexpr double occupied_phi = 1e-3;
 
 std::string num(double x) { return theory::format_number(x, 6); }
 
-dem::DemConfig dem_config(const scene::Scene& s, const theory::Material& m) {
-  dem::DemConfig c;
-  for (const auto& spec : dem::dem_param_specs())
-    if (const std::string key = scene::dem_scene_key(spec.key); !key.empty())
-      c.*(spec.member) = s.number(key);
-  c.mode = s.text("particles.mode") == "planar" ? dem::Mode::planar : dem::Mode::full3d;
-  c.periodic_x = s.flag("box.periodic_x");
-  c.top_grid = s.flag("box.top_grid");
-  c.allow_unstable_dt = s.flag("dem.allow_unstable_dt");
-  c.species = {dem::Species{m.rho_p, s.number("particles.E"), s.number("particles.nu")}};
-  return c;
-}
-
 }  // namespace
 
 namespace {
@@ -108,13 +95,9 @@ nlohmann::json packing_keys(const scene::Scene& s) {
     const bool defines = section == "material" || section == "particles" || section == "packing" ||
                          section == "box" || section == "dem" || p.key == "fluid.enabled";
     if (!defines || p.key == "particles.frozen" || p.key == "dem.allow_unstable_dt") continue;
-    switch (p.type) {
-      case scene::Type::number: j[p.key] = s.number(p.key); break;
-      case scene::Type::integer: j[p.key] = s.integer(p.key); break;
-      case scene::Type::boolean: j[p.key] = s.flag(p.key); break;
-      case scene::Type::text: j[p.key] = s.text(p.key); break;
-      case scene::Type::numbers: j[p.key] = s.numbers(p.key); break;
-    }
+    const scene::Value v = s.value(p.key);
+    if (p.type == scene::Type::integer) j[p.key] = static_cast<std::int64_t>(std::get<double>(v));
+    else std::visit([&](const auto& x) { j[p.key] = x; }, v);
   }
   return j;
 }
@@ -126,12 +109,11 @@ constexpr const char* packed_record = "packed.json";
 
 CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::string& packed_from)
     : scene_(scene), verbose_(verbose) {
-  material_ = {scene_.number("material.d"), scene_.number("material.rho_p"),
-               scene_.number("material.rho_f"), scene_.number("material.mu")};
+  material_ = scene::material(scene_.config());
   theory::validate(material_);  // rho_p > rho_f among others
-  if (const auto threads = scene_.integer("run.threads"); threads > 0)
+  if (const auto threads = scene_.config().run.threads; threads > 0)
     parallel::set_max_threads(static_cast<int>(threads));
-  const dem::DemConfig cfg = dem_config(scene_, material_);
+  const dem::DemConfig cfg = scene::dem_config(scene_.config());
   dem::validate(cfg);
   for (const auto& [key, extent] : {std::pair<const char*, double>{"box.width", cfg.box_width},
                                     {"box.height", cfg.box_height}})
@@ -143,35 +125,35 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     throw std::invalid_argument("box.depth = " + num(cfg.box_depth) +
                                 " m is outside the allowed range [material.d = " +
                                 num(material_.d) + ", 10] m: the bed must hold one particle");
-  const double floor = scene_.number("fluid.eps_floor"), ceiling = scene_.number("fluid.eps_ceiling");
+  const double floor = scene_.config().fluid.eps_floor, ceiling = scene_.config().fluid.eps_ceiling;
   eps_floor_ = floor;
   eps_ceiling_ = ceiling;
-  frozen_ = scene_.flag("particles.frozen");
+  frozen_ = scene_.config().particles.frozen;
   if (!(floor < ceiling))
     throw std::invalid_argument("fluid.eps_floor = " + num(floor) +
                                 " must be below fluid.eps_ceiling = " + num(ceiling));
-  cells_ = {scene_.integer("fluid.nx"), scene_.integer("fluid.ny"), cfg.box_width,
+  cells_ = {scene_.config().fluid.nx, scene_.config().fluid.ny, cfg.box_width,
             cfg.box_height, cfg.box_depth, cfg.periodic_x};
   const double R = 0.5 * material_.d;
   preflight(cfg);  // before anything is allocated or packed
   weights_ = std::make_unique<coupling::CellWeights>(
-      cells_, coupling::parse_voidage_method(scene_.text("fluid.voidage_method")), R);
-  const bool with_fluid = scene_.flag("fluid.enabled");
+      cells_, coupling::parse_voidage_method(scene_.config().fluid.voidage_method), R);
+  const bool with_fluid = scene_.config().fluid.enabled;
   if (with_fluid) {
-    inlet_.emplace(scene_.numbers("inlet.times"), scene_.numbers("inlet.velocities"),
-                   coupling::InletSchedule::parse_profile(scene_.text("inlet.profile")));
-    exchange_ = coupling::make_exchange(scene_.text("fluid.closure"), material_);
+    inlet_.emplace(scene_.config().inlet.times, scene_.config().inlet.velocities,
+                   coupling::InletSchedule::parse_profile(scene_.config().inlet.profile));
+    exchange_ = coupling::make_exchange(scene_.config().fluid.closure, material_);
   }
 
   dem_ = std::make_unique<dem::DemSystem>(cfg);
   dem::PackingOptions pack;
-  pack.n_particles = scene_.integer("particles.count");
+  pack.n_particles = scene_.config().particles.count;
   pack.radius = R;
-  pack.seed = static_cast<std::uint64_t>(scene_.number("particles.seed"));
-  pack.ke_ratio = scene_.number("packing.ke_ratio");
-  pack.max_time = scene_.number("packing.max_time");
-  pack.lattice_fill = scene_.number("packing.lattice_fill");
-  pack.random_speed = scene_.number("packing.random_speed");
+  pack.seed = static_cast<std::uint64_t>(scene_.config().particles.seed);
+  pack.ke_ratio = scene_.config().packing.ke_ratio;
+  pack.max_time = scene_.config().packing.max_time;
+  pack.lattice_fill = scene_.config().packing.lattice_fill;
+  pack.random_speed = scene_.config().packing.random_speed;
   const auto t_pack = Clock::now();
   nlohmann::json packed;
   if (!packed_from.empty()) {
@@ -192,7 +174,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
             "; the packing keys must be equal (material, particles, packing, box, dem)");
   }
   if (verbose_ && packed_from.empty()) {
-    pack.progress_interval = scene_.number("run.progress_interval");
+    pack.progress_interval = scene_.config().run.progress_interval;
     pack.progress = [&, max_time = pack.max_time](double t, double ke_ratio, double dt_settle) {
       std::printf("[pack] settling %d particles: t = %.4f s simulated (limit %.4g s), "
                   "kinetic energy %.3g x the settled threshold, dt_settle = %.3g s, %.0f s wall\n",
@@ -226,10 +208,10 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   }
   packing_ = dem::settle(*dem_, pack);
   }
-  if (!packing_.converged && !scene_.flag("packing.allow_unsettled"))
+  if (!packing_.converged && !scene_.config().packing.allow_unsettled)
     throw std::invalid_argument(
         "packing: the bed was not at rest after packing.max_time = " +
-        num(scene_.number("packing.max_time")) + " s (mean kinetic energy " +
+        num(scene_.config().packing.max_time) + " s (mean kinetic energy " +
         num(packing_.ke_per_particle) + " J per particle, settled below " +
         num(packing_.ke_threshold) + " J; eps0 would be " + num(packing_.eps0) +
         "): raise packing.max_time, lower packing.lattice_fill, or set "
@@ -271,25 +253,25 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   dpdx_.assign(n_cells, 0.0);
   dpdy_.assign(n_cells, 0.0);
 
-  summary_.scene = scene_.text("scene.name");
+  summary_.scene = scene_.config().scene.name;
   summary_.dt_dem = cfg.dt;
   if (with_fluid) {
     const double tau = exchange_->relaxation_time(std::max(packing_.eps0, floor), 0.0);
     summary_.relaxation_time = tau;
-    const int requested = scene_.integer("coupling.interval");
+    const int requested = scene_.config().coupling.interval;
     interval_ = requested > 0
                     ? requested
-                    : std::clamp(static_cast<int>(scene_.number("coupling.relaxation_fraction") *
+                    : std::clamp(static_cast<int>(scene_.config().coupling.relaxation_fraction *
                                                   tau / cfg.dt),
                                  1, max_auto_interval);
-    const double max_fraction = scene_.number("coupling.max_relaxation_fraction");
+    const double max_fraction = scene_.config().coupling.max_relaxation_fraction;
     if (interval_ * cfg.dt > max_fraction * tau)
       throw std::invalid_argument(
           "coupling.interval = " + std::to_string(interval_) + " gives dt_cfd = " +
           num(interval_ * cfg.dt) + " s, outside the allowed range (0, " + num(max_fraction * tau) +
           "] s = coupling.max_relaxation_fraction x the particle relaxation time " + num(tau) +
           " s (drag held explicit on the particles over a fluid step)");
-    const cfd::SideWall side = scene_.text("fluid.side_wall") == "no-slip"
+    const cfd::SideWall side = scene_.config().fluid.side_wall == "no-slip"
                                    ? cfd::SideWall::no_slip : cfd::SideWall::free_slip;
     fluid_ = std::make_unique<cfd::FluidSolver>(
         cfd::FluidGrid{cells_.nx, cells_.ny, cells_.width, cells_.height, cells_.depth,
@@ -297,7 +279,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
         cfd::FluidProperties{material_.rho_f, material_.mu}, side);
     // The fluid's explicit convection and diffusion bound dt_cfd too (clear fluid at the
     // largest inlet velocity of the schedule).
-    const auto vel = scene_.numbers("inlet.velocities");
+    const auto vel = scene_.config().inlet.velocities;
     const double U_max = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
     const double dt_fluid_max = fluid_->max_stable_dt(U_max);
     if (requested == 0) {
@@ -318,7 +300,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     refresh_cell_fields();
   } else {
     interval_ = std::max(1, static_cast<int>(dem_only_chunk_fraction *
-                                             scene_.number("run.output_interval") / cfg.dt));
+                                             scene_.config().run.output_interval / cfg.dt));
   }
   summary_.coupling_interval = interval_;
   summary_.coupling_interval_min = interval_;
@@ -331,8 +313,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
 void CoupledRun::preflight(const dem::DemConfig& cfg) const {
   // Every limit that can be known from the scene alone, checked before any allocation or
   // packing; each error names the key that causes it, its value and the allowed range.
-  const long long n = scene_.integer("particles.count");
-  const double R = 0.5 * material_.d, fill = scene_.number("packing.lattice_fill");
+  const long long n = scene_.config().particles.count;
+  const double R = 0.5 * material_.d, fill = scene_.config().packing.lattice_fill;
   if (const long long cap = dem::lattice_capacity(cfg, R, fill); n > cap)
     throw std::invalid_argument(
         "particles.count = " + std::to_string(n) + " is outside the allowed range [1, " +
@@ -347,8 +329,8 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
                        cells * (estimated_bytes_per_cell +
                                 estimated_factor_bytes_per_band_cell *
                                     std::min(cells_.nx, cells_.ny));
-  const double memory_limit = scene_.number("run.memory_limit") > 0
-                                  ? scene_.number("run.memory_limit")
+  const double memory_limit = scene_.config().run.memory_limit > 0
+                                  ? scene_.config().run.memory_limit
                                   : default_memory_fraction * parallel::physical_memory_bytes();
   if (bytes > memory_limit)
     throw std::invalid_argument(
@@ -356,12 +338,12 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
         std::to_string(n) + " and fluid.nx x fluid.ny = " + std::to_string(cells_.nx) + " x " +
         std::to_string(cells_.ny) + " cells is outside the allowed range [0, run.memory_limit = " +
         num(memory_limit / 1e9) + " GB]" +
-        (scene_.number("run.memory_limit") > 0 ? "" : " (0: 80 % of this machine's memory)") +
+        (scene_.config().run.memory_limit > 0 ? "" : " (0: 80 % of this machine's memory)") +
         "; set run.memory_limit (bytes) to lift it");
   // Time: the run's particle-steps at a conservative cost per particle-step.
-  const double duration = scene_.number("run.duration");
+  const double duration = scene_.config().run.duration;
   const double seconds = double(n) * duration / cfg.dt * estimated_seconds_per_particle_step;
-  const double time_limit = scene_.number("run.time_limit");
+  const double time_limit = scene_.config().run.time_limit;
   if (time_limit > 0 && seconds > time_limit)
     throw std::invalid_argument(
         "estimated wall time " + num(seconds / 3600) + " h for particles.count = " +
@@ -369,10 +351,10 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
         num(cfg.dt) + " s (" + num(estimated_seconds_per_particle_step * 1e9) +
         " ns per particle-step) is outside the allowed range [0, run.time_limit = " +
         num(time_limit / 3600) + " h]; set run.time_limit (s; 0: no limit) to lift it");
-  if (!scene_.flag("fluid.enabled")) return;
+  if (!scene_.config().fluid.enabled) return;
   // The fluid's explicit limit at the top inlet velocity: even one DEM step per fluid step
   // must be within it.
-  const auto& vel = scene_.numbers("inlet.velocities");
+  const auto& vel = scene_.config().inlet.velocities;
   const double U_max = vel.empty() ? 0.0 : *std::max_element(vel.begin(), vel.end());
   const cfd::FluidGrid grid{cells_.nx, cells_.ny, cells_.width, cells_.height, cells_.depth,
                             cells_.periodic_x};
@@ -394,15 +376,15 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
         " s: the fluid's explicit limit is below one DEM step; coarser cells or a smaller dem.dt");
   // The drag held over one DEM step: dem.dt within the relaxation limits at the loosest
   // packed voidage (the largest relaxation time a packed bed can have).
-  const auto exchange = coupling::make_exchange(scene_.text("fluid.closure"), material_);
-  const double max_fraction = scene_.number("coupling.max_relaxation_fraction");
+  const auto exchange = coupling::make_exchange(scene_.config().fluid.closure, material_);
+  const double max_fraction = scene_.config().coupling.max_relaxation_fraction;
   const double tau_rest = exchange->relaxation_time(loosest_packed_voidage, 0.0);
   if (cfg.dt > max_fraction * tau_rest)
     throw std::invalid_argument(
         "material.mu = " + num(material_.mu) + " Pa s with material.d = " + num(material_.d) +
         " m and material.rho_p = " + num(material_.rho_p) + " kg/m^3 gives a particle "
         "relaxation time of " + num(tau_rest) + " s (eps = " + num(loosest_packed_voidage) +
-        ", closure " + scene_.text("fluid.closure") + "), below dem.dt = " + num(cfg.dt) +
+        ", closure " + scene_.config().fluid.closure + "), below dem.dt = " + num(cfg.dt) +
         " s / coupling.max_relaxation_fraction = " + num(max_fraction) +
         ": the drag held over one DEM step is unstable; allowed range material.mu <= about " +
         num(material_.mu * max_fraction * tau_rest / cfg.dt) + " Pa s, or dem.dt <= " +
@@ -421,7 +403,7 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
         "inlet.velocities: the top velocity " + num(U_max) + " m/s is outside the allowed range "
         "[0, " + num(lo) + "] m/s at dem.dt = " + num(cfg.dt) + " s: there the particle "
         "relaxation time m/K is " + num(tau_fast) + " s (Re = " + num(Re_max) + ", closure " +
-        scene_.text("fluid.closure") + ") and the drag held over one DEM step diverges beyond "
+        scene_.config().fluid.closure + ") and the drag held over one DEM step diverges beyond "
         "dem.dt = " + num(explicit_drag_limit) + " m/K; a smaller dem.dt");
   }
 }
@@ -429,11 +411,11 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
 std::string CoupledRun::description() const {
   std::ostringstream s;
   s << "[run] scene " << summary_.scene << ": " << dem_->size() << " particles, "
-    << (scene_.text("particles.mode")) << ", dt_dem = " << summary_.dt_dem << " s, "
+    << (scene_.config().particles.mode) << ", dt_dem = " << summary_.dt_dem << " s, "
     << parallel::threads_for(static_cast<std::int64_t>(dem_->size())) << " thread(s)";
   if (fluid_) {
     s << "; fluid " << cells_.nx << " x " << cells_.ny << " cells, closure "
-      << scene_.text("fluid.closure") << ", voidage " << scene_.text("fluid.voidage_method")
+      << scene_.config().fluid.closure << ", voidage " << scene_.config().fluid.voidage_method
       << "; coupling every N = " << interval_ << " DEM steps, dt_cfd = " << dt_cfd()
       << " s = " << dt_cfd() / summary_.relaxation_time << " x tau_p (tau_p = "
       << summary_.relaxation_time << " s)"
@@ -1100,10 +1082,10 @@ void CoupledRun::run(double duration, const std::string& out_dir) {
 void CoupledRun::run_until(double t_end, const std::string& out_dir) {
   theory::require_in_range("run.duration", t_end, t_, 1e6, "s");
   const bool output = !out_dir.empty();
-  const double dt_out = scene_.number("run.output_interval");
-  const double dt_snap = scene_.number("run.snapshot_interval");
-  const double progress_every = scene_.number("run.progress_interval");
-  const double checkpoint_every = scene_.number("run.checkpoint_interval");
+  const double dt_out = scene_.config().run.output_interval;
+  const double dt_snap = scene_.config().run.snapshot_interval;
+  const double progress_every = scene_.config().run.progress_interval;
+  const double checkpoint_every = scene_.config().run.checkpoint_interval;
   const bool continuing = output && clock_.active && clock_.dir == out_dir;
   std::ofstream csv;
   if (output) {
@@ -1188,12 +1170,12 @@ void CoupledRun::run_until(double t_end, const std::string& out_dir) {
     const Sample last = sample();
     nlohmann::json j{
         {"scene", summary_.scene},
-        {"description", scene_.text("scene.description")},
+        {"description", scene_.config().scene.description},
         {"commit", FLUIDBED_COMMIT},
         {"particles", dem_->size()},
-        {"mode", scene_.text("particles.mode")},
-        {"closure", fluid_ ? scene_.text("fluid.closure") : "none"},
-        {"voidage_method", scene_.text("fluid.voidage_method")},
+        {"mode", scene_.config().particles.mode},
+        {"closure", fluid_ ? scene_.config().fluid.closure : "none"},
+        {"voidage_method", scene_.config().fluid.voidage_method},
         {"grid", {cells_.nx, cells_.ny}},
         {"dt_dem", summary_.dt_dem},
         {"coupling_interval", summary_.coupling_interval},

@@ -22,13 +22,13 @@ TEST_CASE("fixed bed pressure drop matches the closure", "[coupled]") {
   for (const Case& c : {Case{"water-glass", 20, 2000, {0.2e-3, 1.0e-3, 3.0e-3}},
                         Case{"alumina-air", 20, 2000, {2e-3, 4e-3, 8e-3}}}) {
     scene::Scene s = scene::Scene::named(c.preset);
-    const double d = s.number("material.d");
+    const double d = s.config().material.d;
     const int cells_y = 25;  // rows 8 d tall: ~100 particles per row
     const double W = c.width_in_d * d, H = 200 * d;
     s.set("particles.count=" + std::to_string(c.count));
     s.set("particles.E=1e7");
     s.set("dem.E_wall=1e7");
-    s.set("dem.dt=" + g17(0.5 * s.number("dem.dt")));  // stable packing (README)
+    s.set("dem.dt=" + g17(0.5 * s.config().dem.dt));  // stable packing (README)
     s.set("box.periodic_x=true");
     s.set("particles.frozen=true");
     s.set("packing.lattice_fill=0.6");
@@ -37,9 +37,9 @@ TEST_CASE("fixed bed pressure drop matches the closure", "[coupled]") {
     s.set("box.height=" + g17(H));
     s.set("fluid.nx=1");
     s.set("fluid.ny=" + std::to_string(cells_y));
-    const theory::Material m{d, s.number("material.rho_p"), s.number("material.rho_f"),
-                             s.number("material.mu")};
-    const theory::DragModel drag(s.text("fluid.closure"), m);
+    const theory::Material m{d, s.config().material.rho_p, s.config().material.rho_f,
+                             s.config().material.mu};
+    const theory::DragModel drag(s.config().fluid.closure, m);
     CoupledRun fixed(s, false);  // one packing, reused for every U
     for (double U : c.U) {
       fixed.reset_inlet(coupling::InletSchedule({0.0}, {U}, coupling::InletSchedule::Profile::step));

@@ -33,11 +33,10 @@ scene::Scene textbook(bool frozen) {
 TEST_CASE("a free packed bed below u_mf gives the frozen bed pressure drop", "[coupled]") {
   CoupledRun frozen(textbook(true), false), free(textbook(false), false);
   const auto& m = frozen.scene();
-  const theory::Material mat{m.number("material.d"), m.number("material.rho_p"),
-                             m.number("material.rho_f"), m.number("material.mu")};
+  const theory::Material mat = scene::material(m.config());
   // Both runs pack the same bed (same seed); the inlet steps to half of its u_mf.
   REQUIRE(free.packing().eps0 == frozen.packing().eps0);
-  const double U = 0.5 * theory::ParticleBed(mat, m.text("fluid.closure"), frozen.packing().eps0).u_mf();
+  const double U = 0.5 * theory::ParticleBed(mat, m.config().fluid.closure, frozen.packing().eps0).u_mf();
   const coupling::InletSchedule half({0.0}, {U}, coupling::InletSchedule::Profile::step);
   frozen.set_inlet(half);
   free.set_inlet(half);

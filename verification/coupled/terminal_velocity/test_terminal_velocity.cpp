@@ -25,7 +25,7 @@ constexpr double relaxation_times = 8.0;  // e^-8 = 3e-4 of the initial slip lef
 // Builds the settling scene, lifts the particle to 3/4 of the box, runs 8 relaxation times.
 Settling settle_one(const std::string& preset, double height_in_d, double cell_in_d) {
   scene::Scene s = scene::Scene::named(preset);
-  const double d = s.number("material.d");
+  const double d = s.config().material.d;
   const double W = 4 * cell_in_d * d, H = height_in_d * d;
   s.set("particles.count=1");
   s.set("box.width=" + g17(W));
@@ -54,7 +54,7 @@ Settling settle_one(const std::string& preset, double height_in_d, double cell_i
   for (int c = 0; c < grid.cells(); ++c) uy[static_cast<std::size_t>(c)] = fluid.uy_cell(c);
   const double eps_i = w.at_particle(0, run.voidage());
   const double u_i = w.at_particle(0, uy);
-  const theory::DragModel drag(s.text("fluid.closure"), m);
+  const theory::DragModel drag(s.config().fluid.closure, m);
   const double slip = theory::brent_root(
       [&](double ws) { return drag.force(eps_i, eps_i * ws) - m.buoyant_weight(); }, 0.0, 10.0,
       "terminal slip");

@@ -426,7 +426,7 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
     scene::Scene s = build_scene(spec, closure);
     CoupledRun run(s, true);
     const theory::Material m = run.material();
-    const std::string clo = s.text("fluid.closure");
+    const std::string clo = s.config().fluid.closure;
     const theory::ParticleBed bed(m, clo, run.packing().eps0);
     if (x.U_over_umf > 0) {
       const double U = x.U_over_umf * bed.u_mf();
@@ -436,7 +436,7 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
     const Sample first = run.sample();
     const auto& p = run.dem().particles();
     const auto& cfg = run.dem().config();
-    const int nx = s.integer("fluid.nx"), ny = s.integer("fluid.ny");
+    const int nx = s.config().fluid.nx, ny = s.config().fluid.ny;
     const double dx = cfg.box_width / nx, dy = cfg.box_height / ny;
     double sum_m = 0, sum_r = 0, eps_sum = 0;
     int n_m = 0;
@@ -463,7 +463,7 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
         ++n_m;
       }
     }
-    run_info = json{{"dt", cfg.dt}, {"E", s.number("particles.E")}, {"eps0", run.packing().eps0},
+    run_info = json{{"dt", cfg.dt}, {"E", s.config().particles.E}, {"eps0", run.packing().eps0},
                     {"coupling_interval", run.coupling_interval()}, {"particles", p.size()},
                     {"grid", {nx, ny}}, {"closure", clo},
                     {"max_mass_balance", run.summary().max_mass_balance}};

@@ -577,9 +577,9 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                       fs::exists(fs::path(dir) / "packed.ckpt");
   const auto t0 = Clock::now();
   CoupledRun run(s, o.verbose && !o.rescore, resume ? dir : std::string());
-  const double W = s.number("box.width"), D = s.number("box.depth");
-  const double box_top = s.number("box.height"), d_p = s.number("material.d");
-  const bool periodic = s.flag("box.periodic_x");
+  const double W = s.config().box.width, D = s.config().box.depth;
+  const double box_top = s.config().box.height, d_p = s.config().material.d;
+  const bool periodic = s.config().box.periodic_x;
   double eps_ref = std::numeric_limits<double>::quiet_NaN();
   if (resume) {
     std::ifstream(case_state) >> ck;
@@ -628,8 +628,8 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
     for (const auto& r : d.plug) write_plug(r);
   }
   bool event_done = !std::isnan(d.inlet_after_event);
-  const int nx = s.integer("fluid.nx"), ny = s.integer("fluid.ny");
-  const double dx = s.number("box.width") / nx, dy = s.number("box.height") / ny;
+  const int nx = s.config().fluid.nx, ny = s.config().fluid.ny;
+  const double dx = s.config().box.width / nx, dy = s.config().box.height / ny;
   auto record = [&] {
     const Sample smp = run.sample();
     const double t = run.time();
@@ -699,14 +699,14 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
                     {"dt", sum.dt_dem},
                     {"dt_cfd", sum.dt_cfd},
                     {"coupling_interval", sum.coupling_interval},
-                    {"voidage_method", s.text("fluid.voidage_method")},
-                    {"mode", s.text("particles.mode")},
-                    {"closure", s.text("fluid.closure")},
+                    {"voidage_method", s.config().fluid.voidage_method},
+                    {"mode", s.config().particles.mode},
+                    {"closure", s.config().fluid.closure},
                     {"particles", d.n_particles},
                     {"grid", {nx, ny}},
-                    {"box", {s.number("box.width"), s.number("box.height"), s.number("box.depth")}},
-                    {"periodic_x", s.flag("box.periodic_x")},
-                    {"E", s.number("particles.E")},
+                    {"box", {s.config().box.width, s.config().box.height, s.config().box.depth}},
+                    {"periodic_x", s.config().box.periodic_x},
+                    {"E", s.config().particles.E},
                     {"eps0", d.eps0},
                     {"packing_converged", run.packing().converged},
                     {"simulated_s", run.time()},
@@ -908,7 +908,7 @@ json analyse_curve(const CaseSpec& spec, const Driven& d, const std::string& clo
   const auto eb = column(d.rows, [](const Row& r) { return r.eps_bed; });
   const auto levels = curve_levels(t, U, dp, eb, spec.window_fraction);
   // The bed's buoyant weight per area: what the fluidized bed's pressure drop carries.
-  const double area = s.number("box.width") * s.number("box.depth");
+  const double area = s.config().box.width * s.config().box.depth;
   const double W = d.n_particles * m.buoyant_weight() / area;
   // The packed bed's voidage: the packing's eps0 (the column-top surface, as every other
   // record's u_mf(eps0)); the re-packed bed's: eps0 plus the change of the bed-height voidage
@@ -1045,8 +1045,8 @@ json analyse_rain_down(const CaseSpec& spec, const Driven& d, const std::string&
   // Lower edge from the plug's solid volume at the plug's packed solid fraction: the plug
   // (particles connected to the grid, plug_members) as a layer of equivalent thickness. Less
   // than one particle layer left: the top surface has detached.
-  const double W = s.number("box.width"), D = s.number("box.depth");
-  const double top = s.number("box.height"), d_p = m.d;
+  const double W = s.config().box.width, D = s.config().box.depth;
+  const double top = s.config().box.height, d_p = m.d;
   std::vector<double> t;
   std::vector<std::optional<double>> edge;
   for (const auto& r : d.plug) {
@@ -1150,9 +1150,8 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
   fs::create_directories(dir);
   if (spec.kind == Kind::extreme) return run_extreme_case(spec, dir, o.closure);
   const scene::Scene s = build_scene(spec, o.closure);
-  const theory::Material m{s.number("material.d"), s.number("material.rho_p"),
-                           s.number("material.rho_f"), s.number("material.mu")};
-  const std::string closure = s.text("fluid.closure");
+  const theory::Material m = scene::material(s.config());
+  const std::string closure = s.config().fluid.closure;
   const double interval = spec.kind == Kind::column || spec.kind == Kind::fluidization_curve
                               ? spec.sample_interval : spec.snapshot_interval;
   // Voidage fields for the regime's bubbles; the rain-down measures the particles (plug.csv).
@@ -1162,7 +1161,7 @@ json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o
   if (spec.kind == Kind::fluidization_curve) hooks = curve_hooks(spec, closure, m);
   const Driven d = drive(spec, dir, o, interval, fields_from, hooks);
   const theory::ParticleBed bed(m, closure, d.eps0);
-  const std::string extra_reason = spec.scene == "water-glass" && s.number("particles.E") < 1e8
+  const std::string extra_reason = spec.scene == "water-glass" && s.config().particles.E < 1e8
                                        ? water_contacts : "";
   json out{{"case", spec.name}, {"doc", spec.doc}, {"run", d.run_info}, {"extra", json::object()}};
   json recs;

@@ -1,11 +1,17 @@
 #pragma once
 // Scene files: every parameter of a run declared once, in one table (key, type, unit, default,
-// allowed range or choices, doc string). The TOML reader, the `--set key=value` overrides, the
-// validation and the generated reference (docs/scene-reference.md) all read that table.
+// allowed range or choices, doc string, and the typed field it fills). The TOML reader, the
+// `--set key=value` overrides, the validation, the typed Config and the generated reference
+// (docs/scene-reference.md) all come from that table.
 //
 // DEM parameters are not repeated here: the [box] extents and the [dem] section are generated
 // from fluidbed::dem::dem_param_specs(), the DEM's own declarations. Each section's keys are
 // contiguous in the table, so the TOML written by to_toml() names each section once.
+#include "fluidbed/solver/dem/config.hpp"
+#include "fluidbed/theory/material.hpp"
+
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -18,6 +24,71 @@ enum class Type { number, integer, boolean, text, numbers };
 
 using Value = std::variant<double, bool, std::string, std::vector<double>>;
 
+// The typed scene, one struct per section, each field named as its key. The values (defaults
+// included) are set from the declaration table only: the structs declare no defaults of their
+// own, so nothing here can drift from the table.
+struct SceneSection {
+  std::string name, description;
+};
+struct MaterialSection {
+  double d, rho_p, rho_f, mu;  ///< [m], [kg/m^3], [kg/m^3], [Pa s]
+};
+struct ParticlesSection {
+  int count;
+  std::uint64_t seed;
+  std::string mode;  ///< "planar" or "full3d"
+  double E, nu;      ///< [Pa], [-]
+  bool frozen;
+};
+struct PackingSection {
+  double ke_ratio, max_time, lattice_fill, random_speed;  ///< [-], [s], [-], [m/s]
+  bool allow_unsettled;
+};
+struct BoxSection {
+  double width, height, depth;  ///< [m]
+  bool periodic_x, top_grid;
+};
+struct FluidSection {
+  bool enabled;
+  int nx, ny;
+  std::string side_wall, closure, voidage_method;
+  double eps_floor, eps_ceiling;
+};
+struct CouplingSection {
+  int interval;
+  double relaxation_fraction, max_relaxation_fraction;
+};
+struct InletSection {
+  std::string profile;
+  std::vector<double> times, velocities;  ///< [s], [m/s]
+};
+struct RunSection {
+  double duration, output_interval, snapshot_interval, progress_interval;  ///< [s]
+  double memory_limit, time_limit, checkpoint_interval;                    ///< [B], [s], [s]
+  int threads;
+};
+struct Config {
+  SceneSection scene;
+  MaterialSection material;
+  ParticlesSection particles;
+  PackingSection packing;
+  BoxSection box;
+  /// [dem]: the DEM's own settings (dem_param_specs()); its box extents, mode, walls and
+  /// species are not read from here but from [box] and [particles] (dem_config()).
+  dem::DemConfig dem;
+  FluidSection fluid;
+  CouplingSection coupling;
+  InletSection inlet;
+  RunSection run;
+};
+
+/// The scene's [material] as the theory's Material (d, rho_p, rho_f, mu).
+theory::Material material(const Config& c);
+
+/// The DEM configuration of a scene: [dem], the box of [box], the mode and the species of
+/// [particles] with material.rho_p.
+dem::DemConfig dem_config(const Config& c);
+
 struct Param {
   std::string key;   ///< "section.name"
   Type type;
@@ -27,6 +98,8 @@ struct Param {
   bool min_inclusive = true, max_inclusive = true;
   std::vector<std::string> choices;   ///< allowed values of a text parameter (empty: free text)
   std::string doc;
+  std::function<Value(const Config&)> get;          ///< the field's value
+  std::function<void(Config&, const Value&)> put;  ///< stores a checked value in the field
 };
 
 /// The scene key of a DEM parameter (dem::dem_param_specs()): "box.width" for box_width,
@@ -55,11 +128,10 @@ class Scene {
   void set(std::string_view assignment);
   void set_value(const std::string& key, const Value& v, const std::string& source);
 
-  double number(const std::string& key) const;
-  int integer(const std::string& key) const;
-  bool flag(const std::string& key) const;
-  const std::string& text(const std::string& key) const;
-  const std::vector<double>& numbers(const std::string& key) const;
+  /// The typed scene: read parameters from here (scene.config().fluid.nx).
+  const Config& config() const { return config_; }
+  /// A key's value, for code that goes over the table (packing keys, resume checks).
+  Value value(const std::string& key) const;
 
   /// A key's value as TOML writes it (numbers in the shortest form that reads back exactly).
   std::string value_text(const std::string& key) const;
@@ -68,7 +140,7 @@ class Scene {
   std::string to_toml() const;
 
  private:
-  std::map<std::string, Value> values_;
+  Config config_;
 };
 
 /// Markdown reference of every parameter, generated from the table.
