@@ -55,21 +55,18 @@ def check_scene(exe, work, name, sets, duration, problems):
     sections = [l for l in p.stdout.splitlines() if l.startswith("[")]
     if len(sections) != len(set(sections)):
         problems.append(f"{name}: scene --print names a section twice: {sections}")
-    out = os.path.join(base, "from-printed")
-    p = fluidbed(exe, "run", printed, "--duration", str(duration), "--out", out, "--quiet")
-    if p.returncode != 0:
-        problems.append(f"{name}: the printed scene does not run: {p.stderr.strip()}")
-    else:
-        same(problems, os.path.join(ref, "timeseries.csv"), os.path.join(out, "timeseries.csv"),
-             f"{name}: print and run")
+    def rerun(folder, what, *args):
+        out = os.path.join(base, folder)
+        p = fluidbed(exe, "run", *args, "--out", out, "--quiet")
+        if p.returncode != 0:
+            problems.append(f"{name}: {what} does not run: {p.stderr.strip()}")
+        else:
+            same(problems, os.path.join(ref, "timeseries.csv"), os.path.join(out, "timeseries.csv"),
+                 f"{name}: {what}")
+
+    rerun("from-printed", "the printed scene", printed, "--duration", str(duration))
     # 2. the run folder's scene.toml, run again (its run.duration is the time that ran)
-    out = os.path.join(base, "rerun")
-    p = fluidbed(exe, "run", os.path.join(ref, "scene.toml"), "--out", out, "--quiet")
-    if p.returncode != 0:
-        problems.append(f"{name}: the run folder's scene.toml does not run: {p.stderr.strip()}")
-    else:
-        same(problems, os.path.join(ref, "timeseries.csv"), os.path.join(out, "timeseries.csv"),
-             f"{name}: scene.toml run again")
+    rerun("rerun", "the run folder's scene.toml", os.path.join(ref, "scene.toml"))
     # 3. half, then resume to the end; checkpoints at every fluid step on the way
     part = os.path.join(base, "resumed")
     p = fluidbed(exe, "run", name, *setargs, "--set", "run.checkpoint_interval=1e-9",
