@@ -13,6 +13,7 @@
 // DemConfig::parallel_min_particles (4096) the step runs serially, so threads:2 equals threads:1.
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/parallel.hpp"
+#include "fluidbed/solver/scene.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/solver/dem/system.hpp"
 
@@ -55,7 +56,7 @@ DemSystem& settled(const std::string& name) {
   static std::map<std::string, std::unique_ptr<DemSystem>> beds;
   auto& bed = beds[name];
   if (bed) return *bed;
-  const DemScene& scene = dem_scene(name);
+  const DemScene scene = fluidbed::scene::dem_scene(name);  // from the scene file
   DemConfig c = scene.config;
   c.allow_unstable_dt = true;  // the paper's water dt is beyond the limit; set below
   bed = std::make_unique<DemSystem>(c);

@@ -18,7 +18,7 @@ skip=" ${FLUIDBED_MAIN_SKIP:-} "
 "$here/ci/setup.sh" "$build"
 fluidbed="$build/verification/fluidbed"
 mkdir -p "$out"
-for preset in glass-water alumina-air; do
+for preset in water-glass alumina-air; do
   "$fluidbed" theory --preset "$preset"
   for closure in $("$fluidbed" theory --list-closures | awk 'NR > 1 && !/^ / {print $1}'); do
     "$fluidbed" theory --preset "$preset" --closure "$closure" --json > "$out/theory-$preset-$closure.json"

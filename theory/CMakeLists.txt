@@ -5,6 +5,11 @@ add_library(fluidbed_theory
   src/pbm.cpp
   src/roots.cpp)
 target_include_directories(fluidbed_theory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The paper's systems: generated from the shipped scene files (paper_systems.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/paper_systems.cmake)
+fluidbed_generate_paper_systems(${PROJECT_SOURCE_DIR}/solver/scenes
+                                ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_systems.inc)
+target_include_directories(fluidbed_theory PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fluidbed_theory PUBLIC GSL::gsl)
 
 if(BUILD_TESTING)

@@ -8,11 +8,16 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=$(mktemp -d)
 ckpt="$build/dem-cache/$preset.ckpt"
 from=(); [[ -f $ckpt ]] && from=(--from "$ckpt")
-case $preset in
-  water-glass) d=2e-4; rho=2500; W=0.018; H=0.08; dtdef=2.2e-6 ;;
-  alumina-air) d=7e-5; rho=1000; W=0.005; H=0.03; dtdef=5e-7 ;;
-  *) echo "compare.sh: preset = '$preset' unknown; allowed: water-glass, alumina-air" >&2; exit 2 ;;
-esac
+# The bed's material, box and contacts from its scene file (the one definition of the system).
+read -r d rho W H E nu e mu dtdef < <("$build/verification/fluidbed" scene --print "$preset" | \
+  /usr/bin/python3 -c '
+import sys, tomllib
+s = tomllib.loads(sys.stdin.read())
+m, b, p, k = s["material"], s["box"], s["particles"], s["dem"]
+# the benchmark dt: Table 2 dt for air; for water the largest stable one bm_dem_step uses
+dt = 2.2e-6 if s["scene"]["name"] == "water-glass" else k["dt"]
+print(m["d"], m["rho_p"], b["width"], b["height"], p["E"], p["nu"], k["restitution_pp"],
+      k["friction_pp"], dt)')
 dt=${4:-$dtdef}
 ours=$(OMP_NUM_THREADS=1 "$build/verification/fluidbed" dem --preset "$preset" "${from[@]}" \
        --dt "$dt" --bench-steps "$steps" --out "$out" --json | python3 -c \
@@ -20,7 +25,7 @@ ours=$(OMP_NUM_THREADS=1 "$build/verification/fluidbed" dem --preset "$preset" "
 mass=$(python3 -c "import math; print($rho*math.pi/6*$d**3)")
 skin=$(python3 -c "print(0.2*$d)")
 (cd "$out" && OMP_NUM_THREADS=1 lmp -in "$here/in.settled_bed" -log lammps.log -screen none \
-   -var data bed.data -var mass "$mass" -var E 1e8 -var nu 0.25 -var e 0.9 -var mu 0.3 \
+   -var data bed.data -var mass "$mass" -var E "$E" -var nu "$nu" -var e "$e" -var mu "$mu" \
    -var dt "$dt" -var steps "$steps" -var W "$W" -var H "$H" -var skin "$skin")
 lmp_ns=$(python3 - "$out/lammps.log" <<'PY'
 import re, sys

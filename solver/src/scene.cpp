@@ -90,10 +90,13 @@ Param numbers(Field f, std::string unit, std::vector<double> def, double lo, dou
 }
 
 std::vector<Param> build_table() {
-  const auto& glass = theory::preset("glass-water").material;
+  const auto& glass = theory::preset("water-glass").material;
   std::vector<Param> t{
       text(FIELD(scene, name), "custom", {}, "name of the scene, recorded in every result"),
       text(FIELD(scene, description), "", {}, "one line describing the scene"),
+      number(FIELD(scene, eps0_quoted), "-", 0, 0, 1,
+             "packed voidage the scene's source quotes (Tables 1-2: 0.417, 0.460), shown beside "
+             "the run's own eps0; it changes nothing in the run; 0: none", true, false),
       number(FIELD(material, d), "m", glass.d, 0, 0.1, "particle diameter", false, true),
       number(FIELD(material, rho_p), "kg/m^3", glass.rho_p, 0, 1e5,
              "particle density; must exceed material.rho_f", false, false),
@@ -489,6 +492,19 @@ std::string Scene::to_toml() const {
     out += p.key.substr(p.key.find('.') + 1) + " = " + fluidbed::scene::value_text(p.get(config_)) + "\n";
   }
   return out;
+}
+
+dem::DemScene dem_scene(const std::string& name_or_path) {
+  const Scene s = Scene::named(name_or_path);
+  const Config& c = s.config();
+  dem::DemScene d;
+  d.name = c.scene.name;
+  d.description = c.scene.description;
+  d.config = dem_config(c);
+  d.n_particles = c.particles.count;
+  d.diameter = c.material.d;
+  d.eps0_paper = c.scene.eps0_quoted;
+  return d;
 }
 
 std::string reference_markdown() {

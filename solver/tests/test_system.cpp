@@ -1,6 +1,7 @@
 // Unit tests of DemSystem: input validation, neighbour list, determinism, stability guards.
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/parallel.hpp"
+#include "fluidbed/solver/scene.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
 #include "fluidbed/solver/dem/system.hpp"
 
@@ -51,8 +52,8 @@ TEST_CASE("bad parameters are refused naming key, value and range", "[config]") 
   c.species[0].nu = 0.5;
   CHECK_THROWS_WITH(DemSystem(c), Catch::Contains("species[0].nu = 0.5") &&
                                       Catch::Contains("[0, 0.5)"));
-  CHECK_THROWS_WITH(dem_scene("sand-air"), Catch::Contains("preset = 'sand-air'") &&
-                                               Catch::Contains("water-glass"));
+  CHECK_THROWS_WITH(fluidbed::scene::dem_scene("sand-air"),
+                    Catch::Contains("scene 'sand-air'") && Catch::Contains("water-glass"));
   DemSystem s{DemConfig{}};
   CHECK_THROWS_WITH(s.add_particle(0.01, 0.01, 0, -1e-4), Catch::Contains("radius"));
   CHECK_THROWS_WITH(s.add_particle(0.05, 0.01, 0, 1e-4), Catch::Contains("x [m] = 0.05"));
@@ -209,8 +210,10 @@ TEST_CASE("an unstable run stops naming the quantity, step and particle", "[stab
 }
 
 TEST_CASE("stability report of the paper's water case", "[stability]") {
-  const DemScene& sc = dem_scene("water-glass");
-  DemSystem s(sc.config);
+  const DemScene sc = fluidbed::scene::dem_scene("water-glass");
+  DemConfig table1 = sc.config;
+  table1.dt = 1e-5;  // Table 1's dt (the shipped scene runs at 3e-6 s, within the limit)
+  DemSystem s(table1);
   PackingOptions o;
   o.n_particles = sc.n_particles;
   o.radius = 0.5 * sc.diameter;

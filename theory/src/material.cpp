@@ -30,11 +30,10 @@ void validate(const Material& m) {
 }
 
 const std::vector<Preset>& presets() {
+  // The rows are generated from the shipped scene files, the one definition of each system
+  // (theory/paper_systems.cmake).
   static const std::vector<Preset> table{
-      {"glass-water", "200 um glass ballotini in water, Table 1",
-       Material{200e-6, 2500.0, 1000.0, 1.3e-3}, 0.417},
-      {"alumina-air", "70 um porous alumina in air, Table 2 (mu = 1.8e-5 Pa s, erratum 1)",
-       Material{70e-6, 1000.0, 1.205, 1.8e-5}, 0.460},
+#include "paper_systems.inc"
   };
   return table;
 }

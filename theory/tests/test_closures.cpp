@@ -77,7 +77,7 @@ TEST_CASE("registry: names - lookup and errors", "[closures]") {
 }
 
 TEST_CASE("limits are exact - never NaN", "[closures]") {
-  const Material m = preset("glass-water").material;
+  const Material m = preset("water-glass").material;
   for (const auto& info : closure_list()) {
     const DragModel drag(info.name, m);
     INFO(info.name);
@@ -101,7 +101,7 @@ TEST_CASE("limits are exact - never NaN", "[closures]") {
 }
 
 TEST_CASE("Stokes-regime limits", "[closures]") {
-  const Material m = preset("glass-water").material;
+  const Material m = preset("water-glass").material;
   // Single sphere in creeping flow: Stokes F = 1 for Schiller-Naumann based closures;
   // Dallavalle's C_D gives (4.8)^2/24 = 0.96 (Dallavalle 1948, C_D -> 23.04/Re).
   CHECK(DragModel("wen-yu", m).F(1.0, 0.0) == Approx(1.0).epsilon(1e-15));
@@ -138,7 +138,7 @@ TEST_CASE("high-Re limits", "[closures]") {
 }
 
 TEST_CASE("published forms: Ergun pressure drop and Wen-Yu beta", "[closures]") {
-  const Material m = preset("glass-water").material;
+  const Material m = preset("water-glass").material;
   const double eps = 0.45, U = 2e-3;  // superficial [m/s]
   // Ergun (1952): dp/L; the fluid balance in a fixed bed gives eps dp/L = n f_d.
   const double dpdL = 150 * m.mu * std::pow(1 - eps, 2) * U / (std::pow(eps, 3) * m.d * m.d) +

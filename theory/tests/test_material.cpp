@@ -6,7 +6,7 @@
 using namespace fluidbed::theory;
 
 TEST_CASE("presets reproduce Tables 1 and 2 with the errata", "[material]") {
-  const auto& glass = preset("glass-water");
+  const auto& glass = preset("water-glass");
   CHECK(glass.material.d == 200e-6);
   CHECK(glass.material.mu == 1.3e-3);
   CHECK(glass.eps0 == 0.417);
@@ -17,11 +17,11 @@ TEST_CASE("presets reproduce Tables 1 and 2 with the errata", "[material]") {
   // by hand 12.4992.
   CHECK(alumina.material.archimedes() == Approx(12.4992).epsilon(1e-4));
   CHECK_THROWS_WITH(preset("sand-air"),
-                    Catch::Contains("sand-air") && Catch::Contains("glass-water"));
+                    Catch::Contains("sand-air") && Catch::Contains("water-glass"));
 }
 
 TEST_CASE("invalid materials are refused with key - value and range", "[material][errors]") {
-  Material m = preset("glass-water").material;
+  Material m = preset("water-glass").material;
   Material bad = m;
   bad.d = -1e-4;
   CHECK_THROWS_WITH(validate(bad), Catch::Contains("d = -0.0001") && Catch::Contains("(0, 0.1]"));

@@ -9,7 +9,7 @@ using namespace fluidbed::theory;
 
 namespace {
 const Material alumina = preset("alumina-air").material;
-const Material glass = preset("glass-water").material;
+const Material glass = preset("water-glass").material;
 }  // namespace
 
 TEST_CASE("paper: alumina u_mf - u_D (Di Felice closure)", "[pbm][paper]") {

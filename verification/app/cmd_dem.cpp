@@ -2,6 +2,7 @@
 // packed voidage against the paper's, and the cost in ns per particle-step.
 #include "subcommand.hpp"
 #include "fluidbed/solver/parallel.hpp"
+#include "fluidbed/solver/scene.hpp"
 
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/dem/stability.hpp"
@@ -86,7 +87,7 @@ int run_dem(const DemOptions& o) {
     throw std::invalid_argument("dem: --threads = " + std::to_string(o.threads) +
                                 " is outside the allowed range [0, 1024] (0: automatic)");
   fluidbed::parallel::set_max_threads(o.threads);
-  const DemScene& scene = dem_scene(o.preset);
+  const DemScene scene = fluidbed::scene::dem_scene(o.preset);  // from the scene file
   if (o.particles && (*o.particles < 1 || *o.particles > max_particles))
     throw std::invalid_argument("dem: particles = " + std::to_string(*o.particles) +
                                 " is outside the allowed range [1, " +
@@ -183,7 +184,7 @@ Subcommand dem_command() {
   return {"dem", "pack a DEM bed of a paper scene; stability report, eps0, ns per particle-step",
           [](CLI::App& sub) -> std::function<int()> {
             auto o = std::make_shared<DemOptions>();
-            sub.add_option("--preset", o->preset, "scene: water-glass | alumina-air")->required();
+            sub.add_option("--preset", o->preset, "scene: water-glass, alumina-air or a .toml file")->required();
             sub.add_option("--seed", o->seed, "RNG seed of the initial velocities");
             sub.add_option("--threads", o->threads,
                            "threads for the particle loops (0: automatic, the free cores)");

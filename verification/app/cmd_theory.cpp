@@ -166,7 +166,7 @@ Subcommand theory_command() {
   return {"theory", "Particle Bed Model: u_t, u_mf, wave speeds, minimum bubbling point",
           [](CLI::App& sub) -> std::function<int()> {
             auto o = std::make_shared<TheoryOptions>();
-            sub.add_option("--preset", o->preset, "glass-water or alumina-air (Tables 1-2)");
+            sub.add_option("--preset", o->preset, "water-glass or alumina-air (Tables 1-2)");
             sub.add_option("--d", o->d, "particle diameter [m]");
             sub.add_option("--rho-p", o->rho_p, "particle density [kg/m3]");
             sub.add_option("--rho-f", o->rho_f, "fluid density [kg/m3]");

@@ -33,9 +33,9 @@ check(abs(j["u_mf"] / 3.9e-3 - 1) < 0.015, f"u_mf {j['u_mf']:.5g} = 3.9 mm/s wit
 check(abs(j["eps_mb_rz"] - 0.543) < 0.003, f"eps_mb_rz {j['eps_mb_rz']:.4f} = 0.543 +- 0.003")
 check(abs(j["u_mb_rz"] / 8.4e-3 - 1) < 0.03, f"u_mb_rz {j['u_mb_rz']:.5g} = 8.4 mm/s within 3 %")
 
-r = run("theory", "--preset", "glass-water", "--json")
+r = run("theory", "--preset", "water-glass", "--json")
 j = json.loads(r.stdout)
-check(j["eps_mb"] is None and j["u_mb"] is None, "glass-water is stable: eps_mb, u_mb null")
+check(j["eps_mb"] is None and j["u_mb"] is None, "water-glass is stable: eps_mb, u_mb null")
 
 r = run("theory", "--d", "70e-6", "--rho-p", "1000", "--rho-f", "1.205", "--mu", "1.8e-5",
         "--eps0", "0.46", "--closure", "beetstra", "--json")

@@ -12,11 +12,7 @@ namespace fluidbed::dem {
 
 namespace {
 
-// Table 1 / Table 2 of the paper.
-constexpr double glass_diameter = 200e-6;  // [m]
-constexpr double glass_density = 2500;     // [kg/m^3]
-constexpr double alumina_diameter = 70e-6;  // [m]
-constexpr double alumina_density = 1000;    // [kg/m^3]
+// Defaults of the table: the contact parameters of Tables 1-2 (the same for both systems).
 constexpr double paper_E = 1e8;             // particle and wall Young's modulus [Pa]
 constexpr double paper_nu = 0.25;           // Poisson ratio [-]
 constexpr double paper_e = 0.9;             // restitution [-]
@@ -105,47 +101,6 @@ std::vector<Wall> box_walls(const DemConfig& c) {
   w.push_back({"front", 0, 0, 1, -0.5 * c.box_depth, false, true});
   w.push_back({"back", 0, 0, -1, -0.5 * c.box_depth, false, true});
   return w;
-}
-
-const std::vector<DemScene>& dem_scenes() {
-  static const std::vector<DemScene> scenes = [] {
-    std::vector<DemScene> s;
-    DemScene water;
-    water.name = "water-glass";
-    water.description = "Table 1: 15000 glass ballotini, d = 200 um, in a 1.8 x 8 x 0.02 cm box";
-    water.config.dt = 1e-5;
-    water.config.box_width = 0.018;
-    water.config.box_height = 0.08;
-    water.config.box_depth = 2e-4;
-    water.config.species = {Species{glass_density, paper_E, paper_nu}};
-    water.n_particles = 15000;
-    water.diameter = glass_diameter;
-    water.eps0_paper = 0.417;
-    s.push_back(water);
-    DemScene air;
-    air.name = "alumina-air";
-    air.description = "Table 2: 10000 alumina particles, d = 70 um, in a 0.5 x 3 x 0.007 cm box";
-    air.config.dt = 5e-7;
-    air.config.box_width = 0.005;
-    air.config.box_height = 0.03;
-    air.config.box_depth = 7e-5;
-    air.config.species = {Species{alumina_density, paper_E, paper_nu}};
-    air.n_particles = 10000;
-    air.diameter = alumina_diameter;
-    air.eps0_paper = 0.460;
-    s.push_back(air);
-    return s;
-  }();
-  return scenes;
-}
-
-const DemScene& dem_scene(std::string_view name) {
-  for (const auto& s : dem_scenes())
-    if (s.name == name) return s;
-  std::string known;
-  for (const auto& s : dem_scenes()) known += (known.empty() ? "" : ", ") + s.name;
-  throw std::invalid_argument("dem: preset = '" + std::string(name) +
-                              "' is not a known scene; allowed: " + known);
 }
 
 }  // namespace fluidbed::dem

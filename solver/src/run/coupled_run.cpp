@@ -511,7 +511,14 @@ void CoupledRun::interval_step() {
   }
   if (monitor_contacts_) check_contacts_in_run();
   if (!frozen_) {
-    dem_->run(interval_);
+    try {
+      dem_->run(interval_);
+    } catch (const dem::DemInstability& e) {
+      // The DEM counts its steps and time from the start of packing; say the run's time too.
+      throw dem::DemInstability("at run time t = " + num(t_) + " s after packing (" +
+                                std::to_string(summary_.dem_steps) + " DEM steps since; the DEM's "
+                                "own step and t below include the packing's): " + e.what());
+    }
     summary_.dem_steps += interval_;
   }
   t_ += dt_cfd();

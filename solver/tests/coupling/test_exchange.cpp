@@ -26,7 +26,7 @@ dem::Particles make_particles(std::size_t n, double R, double rho_p) {
 }  // namespace
 
 TEST_CASE("one particle in uniform flow gets the closure's drag", "[exchange]") {
-  const auto& pre = theory::preset("glass-water");
+  const auto& pre = theory::preset("water-glass");
   const CellGrid grid{4, 4, 0.002, 0.002, 2e-4, false};
   CellWeights w(grid, VoidageMethod::exact, 1e-4);
   auto p = make_particles(1, 1e-4, pre.material.rho_p);

@@ -12,7 +12,7 @@ import math
 
 g = 9.81
 MATERIALS = {
-    "glass-water": dict(d=200e-6, rho_p=2500.0, rho_f=1000.0, mu=1.3e-3),
+    "water-glass": dict(d=200e-6, rho_p=2500.0, rho_f=1000.0, mu=1.3e-3),
     "alumina-air": dict(d=70e-6, rho_p=1000.0, rho_f=1.205, mu=1.8e-5),
 }
 

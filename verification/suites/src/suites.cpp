@@ -130,7 +130,7 @@ CaseSpec glass_column_case() {
                 {"particles.count=600", "box.width=2e-3", "box.height=0.03",
                  "fluid.nx=1", "fluid.ny=60", "box.periodic_x=true",
                  "fluid.voidage_method=kernel"}});
-  c.doc = "1D glass-water column: Eq. (7) from packed and from steady, steady voidage";
+  c.doc = "1D water-glass column: Eq. (7) from packed and from steady, steady voidage";
   c.u1 = 1.2e-3;
   c.u2 = 1.5e-3;
   c.t_step = 5.0;
@@ -207,7 +207,7 @@ CaseSpec glass_curve_case() {
   c.name = "curve-glass";
   c.scene = col.scene;
   c.sets = cat({col.sets, {"coupling.relaxation_fraction=0.1"}});
-  c.doc = "1D glass-water column: fluidization curve up and down, u_mf, plateau (PBM)";
+  c.doc = "1D water-glass column: fluidization curve up and down, u_mf, plateau (PBM)";
   c.hold = 0.5;
   c.hold_down = 3.0;  // from 1.3 u_mf the surface falls 0.3 mm at 0.3 mm/s, then settles
   c.sample_interval = 0.02;
@@ -275,7 +275,7 @@ std::vector<CaseSpec> quick_cases() {
     c.duration = 8.5;
     c.steady_slope_fraction = 0.6;
     c.score_from_packed = false;  // the 1D glass-column scores the rise from packed
-    c.doc = "2D walled glass-water bed: Eq. (7) for the step 1.2 -> " + str(u2 * 1e3) +
+    c.doc = "2D walled water-glass bed: Eq. (7) for the step 1.2 -> " + str(u2 * 1e3) +
             " mm/s from steady (Fig. 2)";
     v.push_back(c);
   }
@@ -291,7 +291,7 @@ std::vector<CaseSpec> quick_cases() {
     c.sets = cat({soft_water, short_fall,
                   {"particles.count=700", "box.width=3.6e-3", "box.height=0.024",
                    "fluid.nx=6", "fluid.ny=40"}});
-    c.doc = "2D glass-water bed at 4.0 mm/s: homogeneous, steady voidage";
+    c.doc = "2D water-glass bed at 4.0 mm/s: homogeneous, steady voidage";
     c.U = 4.0e-3;
     c.duration = 7.0;  // the bed is still rising at 0.25 mm/s at 4 s
     c.snapshot_from = 6.0;

@@ -29,6 +29,7 @@ using Value = std::variant<double, bool, std::string, std::vector<double>>;
 // own, so nothing here can drift from the table.
 struct SceneSection {
   std::string name, description;
+  double eps0_quoted;  ///< the packed voidage the scene's source quotes (0: none) [-]
 };
 struct MaterialSection {
   double d, rho_p, rho_f, mu;  ///< [m], [kg/m^3], [kg/m^3], [Pa s]
@@ -142,6 +143,11 @@ class Scene {
  private:
   Config config_;
 };
+
+/// The DEM-alone bed of a scene (a shipped name or a .toml path): [dem] with [box], the
+/// particles of [particles] and [material], scene.eps0_quoted. Throws naming the shipped
+/// scenes for an unknown name.
+dem::DemScene dem_scene(const std::string& name_or_path);
 
 /// Markdown reference of every parameter, generated from the table.
 std::string reference_markdown();

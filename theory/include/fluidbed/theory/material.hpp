@@ -33,7 +33,7 @@ struct Preset {
   double eps0;  ///< packed-bed voidage quoted by the paper [-]
 };
 
-/// `glass-water` (Table 1) and `alumina-air` (Table 2).
+/// `water-glass` (Table 1) and `alumina-air` (Table 2).
 const std::vector<Preset>& presets();
 /// Throws std::invalid_argument listing the known names when `name` is not a preset.
 const Preset& preset(std::string_view name);

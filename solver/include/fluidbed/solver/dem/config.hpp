@@ -1,6 +1,6 @@
 #pragma once
 // DEM configuration: every parameter declared once, with unit, default, allowed range and doc
-// string (the ParamSpec table, dem_param_specs()), and the two scenes of the paper.
+// string (the ParamSpec table, dem_param_specs()).
 #include "contact_geometry.hpp"
 #include "damping.hpp"
 
@@ -71,19 +71,16 @@ std::span<const ParamSpec> dem_param_specs();
 /// the first parameter out of range (species included). Called before any step runs.
 void validate(const DemConfig& config);
 
-/// A scene of the paper: the box, the particles and the quoted packed voidage.
+/// A bed for the DEM alone (`fluidbed dem`, the benchmarks): the box, the particles and the
+/// quoted packed voidage. Built from a scene file by scene::dem_scene() (scene.hpp): the shipped
+/// scenes are the one definition of the paper's systems.
 struct DemScene {
   std::string name;
   std::string description;
   DemConfig config;
   int n_particles = 0;
   double diameter = 0;     ///< [m]
-  double eps0_paper = 0;   ///< packed voidage quoted by the paper [-]
+  double eps0_paper = 0;   ///< packed voidage quoted by the source (scene.eps0_quoted) [-]
 };
-
-/// "water-glass" (Table 1) and "alumina-air" (Table 2).
-const std::vector<DemScene>& dem_scenes();
-/// Throws std::invalid_argument naming the key `preset`, the value and the known names.
-const DemScene& dem_scene(std::string_view name);
 
 }  // namespace fluidbed::dem
