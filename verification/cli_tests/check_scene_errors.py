@@ -58,6 +58,8 @@ expect_error(["run", "water-glass", *SMALL, "--set", "particles.count=2000"],
              "particles.count = 2000 is outside the allowed range [1, 770]", "box.width")
 expect_error(["run", "water-glass", *SMALL, "--out", "/proc/fluidbed-cannot-write"],
              "--out /proc/fluidbed-cannot-write: cannot write there")
+expect_error(["run", "water-glass", "--set", "dem.dt=1e-5"],
+             "dem.dt = 1e-05 s is outside the allowed range (0, ", "estimated before packing")
 expect_error(["run", "--resume", "/nonexistent-run", "--duration", "1"],
              "--resume /nonexistent-run: not a run folder")
 

@@ -197,6 +197,17 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     packed_from_ = packed_from;
   } else {
   dem::place_lattice(*dem_, pack);
+  // The dt against the contact limit, estimated from the scene (the bottom contact under the
+  // bed's weight, stability.hpp), before the settling: a dt beyond it is refused at once.
+  if (const auto estimate = dem::stability_report(*dem_);
+      !estimate.within_limit && !cfg.allow_unstable_dt)
+    throw std::invalid_argument(
+        "dem.dt = " + num(cfg.dt) + " s is outside the allowed range (0, " +
+        num(estimate.dt_max) + "] s: the contact stability limit estimated before packing "
+        "(the bottom contact under " + num(estimate.bed_layers) + " layers: omega*dt = " +
+        num(estimate.omega_dt) + " > " + num(estimate.omega_dt_allowed) + " allowed); a "
+        "smaller dem.dt or a softer particles.E, or dem.allow_unstable_dt = true for stability "
+        "studies");
   if (with_fluid) {
     // Settle in the fluid at rest: buoyancy rho_f g V_p as a held external force, so that the
     // packed bed carries the contact loads it will have in the fluid.
