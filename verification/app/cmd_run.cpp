@@ -8,6 +8,8 @@
 #include "fluidbed/theory/format.hpp"
 #include "fluidbed/theory/range_error.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +61,15 @@ int resume_run(const RunOptions& o) {
   if (!std::filesystem::exists(scene_file))
     throw std::invalid_argument("--resume " + o.resume + ": not a run folder (no scene.toml)");
   scene::Scene s = scene::Scene::from_file(scene_file);
-  const double reached = s.config().run.duration;
+  // The time the checkpoint holds (a killed run's scene.toml names the end it was heading for).
+  const auto info_file = std::filesystem::path(o.resume) / "checkpoint" / "checkpoint.json";
+  if (!std::filesystem::exists(info_file))
+    throw std::invalid_argument("--resume " + o.resume + ": no checkpoint there (" +
+                                info_file.string() + "; a run with --out writes one at its end "
+                                "and every run.checkpoint_interval s)");
+  nlohmann::json info;
+  std::ifstream(info_file) >> info;
+  const double reached = info.at("t").get<double>();
   for (const auto& a : o.sets) {
     if (a.rfind("run.", 0) != 0)
       throw std::invalid_argument("--resume: --set " + a +
@@ -74,6 +84,7 @@ int resume_run(const RunOptions& o) {
         "exceed the time the run reached, " + theory::format_number(reached) + " s (got " +
         (o.duration ? theory::format_number(*o.duration) : std::string("none")) + ")");
   theory::require_in_range("--duration", *o.duration, reached, 1e6, "s");
+  s.set_value("run.duration", *o.duration - reached, "--resume");  // for the time estimate
   require_writable(o.resume);
   CoupledRun run(s, !o.quiet, o.resume);
   run.load_checkpoint(o.resume);

@@ -8,6 +8,7 @@
 #include "theory_json.hpp"
 
 #include "fluidbed/solver/scene.hpp"
+#include "fluidbed/theory/drag.hpp"
 
 #include "fluidbed/verification/suites.hpp"
 
@@ -163,6 +164,9 @@ void write_theory(const fs::path& out, const json& runs, const std::string& clos
   }
 }
 
+/// Largest --jobs (cases at a time).
+constexpr int max_jobs = 1024;
+
 int run_suite(const VerifyOptions& o) {
   const auto cases = v::suite_cases(o.suite);
   if (o.list) {
@@ -170,6 +174,46 @@ int run_suite(const VerifyOptions& o) {
     return 0;
   }
   if (o.out.empty()) throw std::invalid_argument("fluidbed verify: --out DIR is required");
+  // Every option checked before any case starts.
+  if (o.jobs < 0 || o.jobs > max_jobs)
+    throw std::invalid_argument("fluidbed verify: --jobs = " + std::to_string(o.jobs) +
+                                " is outside the allowed range [0, " + std::to_string(max_jobs) +
+                                "] (0: the number of cores)");
+  for (const auto& name : o.select)
+    if (std::none_of(cases.begin(), cases.end(), [&](const auto& c) { return c.name == name; })) {
+      std::string known;
+      for (const auto& c : cases) known += (known.empty() ? "" : ", ") + c.name;
+      throw std::invalid_argument("fluidbed verify: --only " + name + ": no such case in suite " +
+                                  o.suite + "; its cases: " + known);
+    }
+  if (!o.closure.empty()) {
+    bool known = false;
+    std::string names;
+    for (const auto& c : theory::closure_list()) {
+      known = known || c.name == o.closure;
+      names += (names.empty() ? "" : ", ") + std::string(c.name);
+    }
+    if (!known)
+      throw std::invalid_argument("fluidbed verify: --closure " + o.closure +
+                                  " is not a registered closure; allowed: " + names);
+  }
+  if (o.rescore || o.resume) {  // the folder must hold this suite's results, if any
+    const fs::path rj = fs::path(o.out) / "results.json";
+    if (fs::exists(rj)) {
+      json old;
+      try {
+        std::ifstream(rj) >> old;
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("fluidbed verify: " + rj.string() + " is not readable JSON (" +
+                                    e.what() + ")");
+      }
+      const std::string was = old.value("suite", std::string());
+      if (was != o.suite)
+        throw std::invalid_argument("fluidbed verify: " + std::string(o.rescore ? "--rescore" : "--resume") +
+                                    " --suite " + o.suite + ": " + o.out + " holds suite '" + was +
+                                    "'; give that suite or another --out");
+    }
+  }
   const fs::path out = o.out;
   fs::create_directories(out / "cases");
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -190,9 +234,12 @@ int run_suite(const VerifyOptions& o) {
       fs::remove(cj);
       fs::remove(out / "cases" / c.name / "failure.json");
     }
-    if (!o.resume && !o.rescore) {
-      fs::remove(out / "cases" / c.name / "checkpoint.json");
-      fs::remove(out / "cases" / c.name / "checkpoint.bin");
+    if (!o.resume && !o.rescore) {  // a fresh run: no checkpoint of an earlier one is kept
+      const fs::path dir = out / "cases" / c.name;
+      for (const char* f : {"case_state.json", "packed.ckpt", "packed.json", "checkpoint.json",
+                            "checkpoint.bin"})
+        fs::remove(dir / f);
+      fs::remove_all(dir / "checkpoint");
     }
     todo.push_back(&c);
   }

@@ -30,3 +30,8 @@ add_test(NAME "cli:scene-round-trip-and-resume"
 add_test(NAME "cli:plot"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.py $<TARGET_FILE:fluidbed>
                  ${CMAKE_CURRENT_BINARY_DIR}/plot)
+# `fluidbed verify` refuses an unknown --only case, a bad --jobs, an unknown --closure and a
+# rescore of another suite's folder before any case starts.
+add_test(NAME "cli:verify-errors"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_verify_errors.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_CURRENT_BINARY_DIR}/verify-errors)

@@ -8,14 +8,17 @@ byte, tolerance zero:
 - a run stopped at T/2 and extended with `--resume DIR --duration T` is the uninterrupted run
   to T: the same time series, the same last snapshot, the same .pvd series; rows that a killed
   run wrote after its last checkpoint are dropped;
+- a run killed with SIGKILL after a checkpoint and resumed to its end is the whole run;
 - a resume that changes a physics key, does not extend the run or has no checkpoint is refused.
 Usage: check_run_resume.py FLUIDBED WORKDIR
 """
 import filecmp
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 # Each shipped scene reduced to about 200 particles (a narrow, low box; coarse cells). The
 # reductions are the same for every run of a scene, so the runs compare byte for byte.
@@ -105,6 +108,37 @@ def check_scene(exe, work, name, sets, duration, problems):
         problems.append(f"{name}: a folder without a checkpoint was not refused: {p.stderr.strip()}")
 
 
+def check_kill(exe, work, problems):
+    """A run killed (SIGKILL) after a checkpoint and resumed to its end is the whole run."""
+    name, (sets, _) = "water-glass", CASES["water-glass"]
+    setargs = [x for s in sets for x in ("--set", s)] + ["--set", "run.checkpoint_interval=0.3"]
+    duration = "0.4"  # about 3 s of wall time: the kill lands mid-run
+    base = os.path.join(work, "kill")
+    whole, killed = os.path.join(base, "whole"), os.path.join(base, "killed")
+    p = fluidbed(exe, "run", name, *setargs, "--duration", duration, "--out", whole, "--quiet")
+    if p.returncode != 0:
+        problems.append(f"kill: the whole run failed: {p.stderr.strip()}")
+        return
+    proc = subprocess.Popen([exe, "run", name, *setargs, "--duration", duration, "--out", killed,
+                             "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    info = os.path.join(killed, "checkpoint", "checkpoint.json")
+    deadline = time.time() + 60
+    while not os.path.exists(info) and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.4)  # past the first checkpoint: rows are written after it
+    if proc.poll() is not None:
+        problems.append("kill: the run ended before it could be killed (make it longer)")
+        return
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    p = fluidbed(exe, "run", "--resume", killed, "--duration", duration, "--quiet")
+    if p.returncode != 0:
+        problems.append(f"kill: --resume failed: {p.stderr.strip()}")
+        return
+    same(problems, os.path.join(whole, "timeseries.csv"), os.path.join(killed, "timeseries.csv"),
+         "kill and resume")
+
+
 def main():
     exe, work = sys.argv[1], sys.argv[2]
     shutil.rmtree(work, ignore_errors=True)
@@ -112,6 +146,7 @@ def main():
     problems = []
     for name, (sets, duration) in CASES.items():
         check_scene(exe, work, name, sets, duration, problems)
+    check_kill(exe, work, problems)
     for m in problems:
         print("FAIL:", m)
     print("round trip and resume:", "ok" if not problems else f"{len(problems)} problem(s)")

@@ -181,9 +181,6 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
                   pack.n_particles, t, max_time, ke_ratio, dt_settle, seconds_since(t_pack));
       std::fflush(stdout);
     };
-    std::printf("[pack] placing %d particles and settling them (progress every %.3g s)\n",
-                pack.n_particles, pack.progress_interval);
-    std::fflush(stdout);
   }
   if (!packed_from.empty()) {
     dem_->load_checkpoint(packed_from + "/" + packed_checkpoint);
@@ -196,28 +193,33 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     packing_.steps = pk.at("steps").get<std::int64_t>();
     packed_from_ = packed_from;
   } else {
-  dem::place_lattice(*dem_, pack);
-  // The dt against the contact limit, estimated from the scene (the bottom contact under the
-  // bed's weight, stability.hpp), before the settling: a dt beyond it is refused at once.
-  if (const auto estimate = dem::stability_report(*dem_);
-      !estimate.within_limit && !cfg.allow_unstable_dt)
-    throw std::invalid_argument(
-        "dem.dt = " + num(cfg.dt) + " s is outside the allowed range (0, " +
-        num(estimate.dt_max) + "] s: the contact stability limit estimated before packing "
-        "(the bottom contact under " + num(estimate.bed_layers) + " layers: omega*dt = " +
-        num(estimate.omega_dt) + " > " + num(estimate.omega_dt_allowed) + " allowed); a "
-        "smaller dem.dt or a softer particles.E, or dem.allow_unstable_dt = true for stability "
-        "studies");
-  if (with_fluid) {
-    // Settle in the fluid at rest: buoyancy rho_f g V_p as a held external force, so that the
-    // packed bed carries the contact loads it will have in the fluid.
-    auto& p = dem_->particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double r = p.radius[i];
-      p.fy_ext[i] = material_.rho_f * theory::g * 4.0 / 3.0 * theory::pi * r * r * r;
+    dem::place_lattice(*dem_, pack);
+    // The dt against the contact limit, estimated from the scene (the bottom contact under the
+    // bed's weight, stability.hpp), before the settling: a dt beyond it is refused at once.
+    if (const auto estimate = dem::stability_report(*dem_);
+        !estimate.within_limit && !cfg.allow_unstable_dt)
+      throw std::invalid_argument(
+          "dem.dt = " + num(cfg.dt) + " s is outside the allowed range (0, " +
+          num(estimate.dt_max) + "] s: the contact stability limit estimated before packing "
+          "(the bottom contact under " + num(estimate.bed_layers) + " layers: omega*dt = " +
+          num(estimate.omega_dt) + " > " + num(estimate.omega_dt_allowed) + " allowed); a "
+          "smaller dem.dt or a softer particles.E, or dem.allow_unstable_dt = true for stability "
+          "studies");
+    if (verbose_) {
+      std::printf("[pack] placed %d particles; settling them (progress every %.3g s)\n",
+                  pack.n_particles, pack.progress_interval);
+      std::fflush(stdout);
     }
-  }
-  packing_ = dem::settle(*dem_, pack);
+    if (with_fluid) {
+      // Settle in the fluid at rest: buoyancy rho_f g V_p as a held external force, so that the
+      // packed bed carries the contact loads it will have in the fluid.
+      auto& p = dem_->particles();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double r = p.radius[i];
+        p.fy_ext[i] = material_.rho_f * theory::g * 4.0 / 3.0 * theory::pi * r * r * r;
+      }
+    }
+    packing_ = dem::settle(*dem_, pack);
   }
   if (!packing_.converged && !scene_.config().packing.allow_unsettled)
     throw std::invalid_argument(

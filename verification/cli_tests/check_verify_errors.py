@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""`fluidbed verify` refuses bad options before any case starts.
+
+Reference: the project's input rules (README): an unknown key or value is an error naming it,
+the value and the allowed range, before anything runs. Each case below is one rule; each must
+exit non-zero within seconds, name what is wrong, and start no case (no cases/<case>/log.txt).
+Usage: check_verify_errors.py FLUIDBED WORKDIR
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+
+def main():
+    exe, work = sys.argv[1], sys.argv[2]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    problems = []
+
+    def expect_error(name, args, *needles):
+        out = os.path.join(work, name)
+        r = subprocess.run([exe, "verify", *args, "--out", out], capture_output=True, text=True,
+                           timeout=60)
+        started = os.path.isdir(os.path.join(out, "cases")) and any(
+            os.path.exists(os.path.join(out, "cases", c, "log.txt"))
+            for c in os.listdir(os.path.join(out, "cases")))
+        ok = r.returncode != 0 and all(n in r.stderr for n in needles) and not started
+        print(("ok   " if ok else "FAIL ") + " ".join(args) + " -> " + r.stderr.strip())
+        if not ok:
+            problems.append(name)
+
+    expect_error("only", ["--suite", "quick", "--only", "nosuchcase"],
+                 "--only nosuchcase: no such case in suite quick", "glass-column")
+    expect_error("jobs", ["--suite", "quick", "--jobs", "-3"],
+                 "--jobs = -3 is outside the allowed range [0, 1024]")
+    expect_error("closure", ["--suite", "quick", "--closure", "nosuch"],
+                 "--closure nosuch is not a registered closure", "beetstra")
+    # a folder of the quick suite, rescored as the paper suite
+    other = os.path.join(work, "rescore")
+    os.makedirs(other)
+    with open(os.path.join(other, "results.json"), "w") as f:
+        json.dump({"suite": "quick", "cases": []}, f)
+    r = subprocess.run([exe, "verify", "--suite", "paper", "--rescore", "--out", other],
+                       capture_output=True, text=True, timeout=60)
+    with open(os.path.join(other, "results.json")) as f:
+        kept = json.load(f)
+    ok = (r.returncode != 0 and "holds suite 'quick'" in r.stderr and kept["suite"] == "quick")
+    print(("ok   " if ok else "FAIL ") + "--suite paper --rescore of a quick folder -> " +
+          r.stderr.strip())
+    if not ok:
+        problems.append("rescore")
+    print(f"{len(problems)} failed")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
