@@ -14,3 +14,5 @@ add_test(NAME report.missing-results
          COMMAND ${report_python} ${report_check} --check missing --work ${report_work}/missing)
 add_test(NAME report.no-optional-parts
          COMMAND ${report_python} ${report_check} --check bare --work ${report_work}/bare)
+add_test(NAME report.untrusted-results
+         COMMAND ${report_python} ${report_check} --check untrusted --work ${report_work}/untrusted)

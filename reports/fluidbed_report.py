@@ -112,14 +112,20 @@ def section_header(results, directory):
             ("closure", results.get("closure")),
             ("total wall time", rd.fmt_seconds(results.get("wall_s"))),
             ("jobs", results.get("jobs")),
-            ("records", f"{counts['passed']} passed / {counts['total']} total / "
-                        f"{counts['regressions']} regressions / "
-                        f"{counts['improvements']} improvements")):
+            ("records", f"{counts['total']} records: {counts['passed']} pass as expected, "
+                        f"{counts['expected_failures']} expected failures, "
+                        f"{counts['regressions']} failures (regressions), "
+                        f"{counts['improvements']} improvements; verdicts recomputed from "
+                        f"measured, theory and tolerance, {counts['disagreements']} stored "
+                        "verdict(s) disagree")):
         parts.append(f"<tr><th>{esc(key)}</th><td>{esc(value)}</td></tr>")
     parts.append("</tbody></table>")
     if counts["regressions"]:
         parts.append(f'<p class="banner">{counts["regressions"]} regression(s): expected '
                      "passes that failed (see the scorecard)</p>")
+    if counts["disagreements"]:
+        parts.append(f'<p class="banner">{counts["disagreements"]} stored verdict(s) disagree '
+                     "with the numbers they come from (see the scorecard)</p>")
     runs = results.get("runs") or {}
     if runs:
         rows = []

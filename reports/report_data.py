@@ -113,13 +113,43 @@ def load_results(directory):
     try:
         with open(path, encoding="utf-8") as f:
             results = json.load(f)
-    except json.JSONDecodeError as e:
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise ReportInputError(f"{path} is not valid JSON: {e}") from e
     if not isinstance(results, dict):
         raise ReportInputError(f"{path} does not hold a JSON object")
     results.setdefault("cases", [])
     results.setdefault("runs", {})
+    validate_results(results, path)
     return results
+
+
+SCHEMA_VERSION = 1  # results.json "schema_version" this reader knows (absent: before it)
+_RECORD_TYPES = {"name": (str,), "measured": (int, float, type(None)),
+                 "theory": (int, float, type(None)), "tolerance": (int, float, type(None)),
+                 "pass": (bool,), "expected": (str,)}
+
+
+def validate_results(results, path):
+    """The shape of results.json (its schema, verification/suites/README.md): raises
+    ReportInputError naming the first field of the wrong type, so that no bad file ends in a
+    traceback."""
+    version = results.get("schema_version", SCHEMA_VERSION)
+    if not isinstance(version, int) or version > SCHEMA_VERSION:
+        raise ReportInputError(f"{path}: schema_version = {version!r}; this report reads "
+                               f"versions up to {SCHEMA_VERSION}")
+    if not isinstance(results["cases"], list):
+        raise ReportInputError(f"{path}: 'cases' must be a list of records")
+    if not isinstance(results["runs"], dict):
+        raise ReportInputError(f"{path}: 'runs' must be an object of case -> run")
+    for k, r in enumerate(results["cases"]):
+        if not isinstance(r, dict):
+            raise ReportInputError(f"{path}: cases[{k}] must be an object")
+        for field, types in _RECORD_TYPES.items():
+            if field in r and (not isinstance(r[field], types) or
+                               (field != "pass" and isinstance(r[field], bool))):
+                raise ReportInputError(
+                    f"{path}: cases[{k}].{field} = {r[field]!r} must be "
+                    + " or ".join("null" if t is type(None) else t.__name__ for t in types))
 
 
 def load_timeseries(directory, case):
@@ -194,17 +224,51 @@ def record_velocity(record):
     return None
 
 
+def _finite(value):
+    return _is_number(value) and math.isfinite(value)
+
+
+def recomputed_pass(record):
+    """The verdict the report itself reaches from measured, theory and tolerance (it does not
+    trust the stored `pass`): relative |m - t| / |t| <= tol, absolute |m - t| <= tol,
+    upper-bound m < t. A missing or non-finite number never passes."""
+    m, t, tol = record.get("measured"), record.get("theory"), record.get("tolerance")
+    kind = record.get("error_kind", "relative")
+    if not (_finite(m) and _finite(t)):
+        return False
+    if kind == "upper-bound":
+        return m < t
+    if not _finite(tol):
+        return False
+    if kind == "relative":
+        return t != 0 and abs(m - t) / abs(t) <= tol
+    if kind == "absolute":
+        return abs(m - t) <= tol
+    return False
+
+
+def stored_disagrees(record):
+    """True when the stored verdict is not the boolean the report recomputes (a NaN measured
+    stored as a pass, "pass": "no", a pass beyond its tolerance)."""
+    return record.get("pass") is not recomputed_pass(record)
+
+
 def outcome_label(record):
     """(css class, text) of a record's verdict against its expectation.
 
-    The text always starts with 'pass' or 'fail' (what the run measured); the rest says how
-    that compares with the expectation: an expected pass that fails is a regression, an
-    expected fail that passes is an improvement.
+    The verdict is the report's own (recomputed_pass), never the stored one; where the two
+    differ the text says so. The text always starts with 'pass' or 'fail' (what the run
+    measured); the rest says how that compares with the expectation: an expected pass that
+    fails is a regression, an expected fail that passes is an improvement.
     """
-    passed = bool(record.get("pass"))
+    passed = recomputed_pass(record)
     expected_pass = record.get("expected", "pass") == "pass"
     if record.get("quantity") == "run" and record.get("measured") is None:
         return "regression", "fail (case did not run)"
+    if stored_disagrees(record):
+        return "regression", (f"{'pass' if passed else 'fail'} (the stored verdict "
+                              f"{record.get('pass')!r} disagrees: recomputed from measured, "
+                              "theory and tolerance)")
     if passed and expected_pass:
         return "pass", "pass"
     if passed and not expected_pass:
@@ -215,14 +279,19 @@ def outcome_label(record):
 
 
 def record_counts(results):
-    """passed / total / regressions / improvements, from the top level or the records."""
+    """Counts of the records by the report's own verdicts (never the stored totals): passes
+    as expected, expected failures, failures (regressions), improvements, stored verdicts
+    that disagree, and the total."""
     records = results.get("cases", [])
     labels = [outcome_label(r)[0] for r in records]
     return {
-        "passed": results.get("passed", sum(1 for r in records if r.get("pass"))),
-        "total": results.get("records", len(records)),
-        "regressions": results.get("unexpected_outcomes", labels.count("regression")),
-        "improvements": results.get("improvements", labels.count("improvement")),
+        "passed": labels.count("pass"),
+        "expected_failures": labels.count("expected-fail"),
+        "regressions": labels.count("regression"),
+        "improvements": labels.count("improvement"),
+        "disagreements": sum(1 for r in records if stored_disagrees(r)
+                             and not (r.get("quantity") == "run" and r.get("measured") is None)),
+        "total": len(records),
     }
 
 

@@ -356,14 +356,69 @@ def check_bare(work):
               f"section '{section}' does not say it has no data")
 
 
+def check_untrusted(work):
+    # Reference: issue 13, "the report recomputes each verdict from measured, theory and
+    # tolerance and flags a disagreement; NaN never passes; never a traceback". Each record
+    # below is built so that its recomputed verdict is known exactly.
+    directory = fresh(work, "untrusted")
+    os.makedirs(directory)
+    base = {"case": "c", "scenario": "s", "unit": "-", "paper": None, "error": 0.0,
+            "error_kind": "relative", "tolerance": 0.1, "tolerance_reason": "test",
+            "expected": "pass"}
+    records = [
+        dict(base, name="c/nan", quantity="nan", measured=None, theory=1.0, **{"pass": True}),
+        dict(base, name="c/beyond", quantity="beyond", measured=2.0, theory=1.0, **{"pass": True}),
+        dict(base, name="c/good", quantity="good", measured=1.05, theory=1.0, **{"pass": True}),
+        dict(base, name="c/bound", quantity="bound", measured=-3.0, theory=0.0, tolerance=0.0,
+             error_kind="upper-bound", **{"pass": True}),
+        dict(base, name="c/xfail", quantity="xfail", measured=3.0, theory=1.0, expected="fail",
+             **{"pass": False}),
+    ]
+    with open(os.path.join(directory, "results.json"), "w", encoding="utf-8") as f:
+        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 5,
+                   "unexpected_outcomes": 0, "cases": records, "runs": {}}, f)
+    proc = run_generator(directory)
+    check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
+    page = open(os.path.join(directory, "report.html"), encoding="utf-8").read()
+    parser = TableParser()
+    parser.feed(page)
+    verdicts = {r["attrs"].get("data-name"): r["cells"].get("verdict", "")
+                for r in parser.tables.get("scorecard", [])}
+    for name, want in (("c/nan", "fail (the stored verdict True disagrees"),
+                       ("c/beyond", "fail (the stored verdict True disagrees"),
+                       ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected)")):
+        check(verdicts.get(name, "").startswith(want),
+              f"{name}: verdict {verdicts.get(name)!r}, expected to start {want!r}")
+    check("5 records: 2 pass as expected, 1 expected failures, 2 failures (regressions)" in page
+          and "2 stored verdict(s) disagree" in page,
+          "the header does not count the recomputed verdicts (2 pass, 1 expected failure, "
+          "2 failures, 2 disagreements)")
+    # Files that are not results: a binary file, a wrong type, a newer schema. Exit 2 with a
+    # message naming the problem, never a traceback.
+    for label, content, needle in (
+            ("binary", b"\x89PNG\r\n\x1a\n\x00\xff\xfe", "is not valid JSON"),
+            ("cases-type", b'{"cases": "x"}', "'cases' must be a list"),
+            ("pass-type", json.dumps({"cases": [dict(records[2], **{"pass": "no"})]}).encode(),
+             "cases[0].pass = 'no' must be bool"),
+            ("schema", b'{"schema_version": 99, "cases": []}', "schema_version = 99")):
+        bad = fresh(work, f"bad-{label}")
+        os.makedirs(bad)
+        with open(os.path.join(bad, "results.json"), "wb") as f:
+            f.write(content)
+        proc = run_generator(bad)
+        check(proc.returncode == 2 and needle in proc.stderr and "Traceback" not in proc.stderr,
+              f"{label}: exit {proc.returncode}, stderr {proc.stderr[-500:]!r}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--check", choices=("fixture", "missing", "bare"), required=True)
+    parser.add_argument("--check", choices=("fixture", "missing", "bare", "untrusted"),
+                        required=True)
     parser.add_argument("--work", required=True, help="scratch folder for copies and output")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    {"fixture": check_fixture, "missing": check_missing, "bare": check_bare}[args.check](
-        args.work)
+    {"fixture": check_fixture, "missing": check_missing, "bare": check_bare,
+     "untrusted": check_untrusted}[args.check](args.work)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

@@ -328,7 +328,8 @@ int run_suite(const VerifyOptions& o) {
     if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json res{{"suite", o.suite},
+  json res{{"schema_version", 1},  // reports/report_data.py validates against it
+           {"suite", o.suite},
            {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
            {"commit", FLUIDBED_COMMIT},
            {"wall_s", wall},

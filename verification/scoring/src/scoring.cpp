@@ -487,7 +487,7 @@ CurveReading read_curve(std::span<const CurveLevel> levels, bool up, double W, d
 // ---------------------------------------------------------------------------- scores
 
 Score score_relative(double measured, double theory, double tolerance) {
-  Score s{measured, theory, 0, tolerance, true, false};
+  Score s{measured, theory, 0, tolerance, true, false, false};
   s.error = theory != 0 ? std::abs(measured - theory) / std::abs(theory)
                         : std::numeric_limits<double>::infinity();
   s.pass = std::isfinite(measured) && s.error <= tolerance;
@@ -495,13 +495,13 @@ Score score_relative(double measured, double theory, double tolerance) {
 }
 
 Score score_below(double measured, double bound) {
-  Score s{measured, bound, std::max(0.0, measured - bound), 0.0, false, false};
+  Score s{measured, bound, std::max(0.0, measured - bound), 0.0, false, true, false};
   s.pass = std::isfinite(measured) && measured < bound;
   return s;
 }
 
 Score score_absolute(double measured, double theory, double tolerance) {
-  Score s{measured, theory, std::abs(measured - theory), tolerance, false, false};
+  Score s{measured, theory, std::abs(measured - theory), tolerance, false, false, false};
   s.pass = std::isfinite(measured) && s.error <= tolerance;
   return s;
 }

@@ -63,7 +63,7 @@ json make_record(const CaseSpec& spec, const std::string& scenario, const std::s
               {"theory", s.theory},
               {"paper", paper ? json(*paper) : json(nullptr)},
               {"error", s.error},
-              {"error_kind", s.relative ? "relative" : "absolute"},
+              {"error_kind", s.relative ? "relative" : s.upper_bound ? "upper-bound" : "absolute"},
               {"tolerance", s.tolerance},
               {"tolerance_reason", reason},
               {"pass", s.pass},

@@ -236,12 +236,14 @@ struct Score {
   double error = 0;        ///< relative |m - t| / |t| or absolute |m - t|, see `relative`
   double tolerance = 0;
   bool relative = true;
+  bool upper_bound = false;  ///< score_below: passes when measured < theory (the bound)
   bool pass = false;
 };
 Score score_relative(double measured, double theory, double tolerance);
 Score score_absolute(double measured, double theory, double tolerance);
 /// A one-sided bound: passes when measured < bound (finite). theory = bound, tolerance = 0,
-/// error = max(0, measured - bound) (how far beyond the bound), relative = false.
+/// error = max(0, measured - bound) (how far beyond the bound), relative = false,
+/// upper_bound = true (results.json error_kind "upper-bound").
 Score score_below(double measured, double bound);
 
 }  // namespace fluidbed::verification
