@@ -231,9 +231,21 @@ def _finite(value):
 def recomputed_pass(record):
     """The verdict the report itself reaches from measured, theory and tolerance (it does not
     trust the stored `pass`): relative |m - t| / |t| <= tol, absolute |m - t| <= tol,
-    upper-bound m < t. A missing or non-finite number never passes."""
+    upper-bound m < t; outcome (an extremes case): the outcome expected, its message holding
+    the expected fragment, and a stable-accurate run within its relative check. A missing or
+    non-finite number never passes."""
     m, t, tol = record.get("measured"), record.get("theory"), record.get("tolerance")
     kind = record.get("error_kind", "relative")
+    if kind == "outcome":  # an extremes case: the outcome, its message, and its check
+        d = record.get("details") if isinstance(record.get("details"), dict) else {}
+        outcome, message = d.get("outcome"), d.get("message") or ""
+        if outcome != d.get("expected_outcome") or outcome == "unstable-undetected":
+            return False
+        if (d.get("expected_message") or "") not in message:
+            return False
+        if outcome != "stable-accurate":
+            return True
+        kind = "relative"
     if not (_finite(m) and _finite(t)):
         return False
     if kind == "upper-bound":

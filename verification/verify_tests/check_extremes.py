@@ -5,7 +5,8 @@ cases given and checks DIR/results.json.
 Fails when a case is missing from the `extremes` table, when any outcome is
 "unstable-undetected" (a run that went wrong without a message: always a bug, issue 6), when
 an outcome differs from the one the suite declares (stable-accurate, refused, stopped), or when
-a refusal or stop carries no message naming the key or quantity.
+a refusal or stop does not carry the message fragment the suite declares for it (the key or
+quantity that causes it).
 Usage: check_extremes.py FLUIDBED DIR CASE...
 """
 import json
@@ -37,8 +38,13 @@ def main():
         elif e["outcome"] != e["expected_outcome"]:
             problems.append(f"{c}: outcome {e['outcome']}, expected {e['expected_outcome']}: "
                             f"{e['message']}")
-        if e["outcome"] in ("refused", "stopped") and len(e["message"]) < 20:
-            problems.append(f"{c}: {e['outcome']} without a clear message: {e['message']!r}")
+        if e["expected_outcome"] in ("refused", "stopped"):
+            # the suite declares the fragment the message must hold (the key or quantity)
+            fragment = e.get("expected_message") or ""
+            if not fragment:
+                problems.append(f"{c}: expected {e['expected_outcome']} declares no message")
+            elif fragment not in e["message"]:
+                problems.append(f"{c}: the message does not name {fragment!r}: {e['message']!r}")
         print(f"{c:32s} {e['outcome']:20s} {e['message'][:110]}")
     if rc not in (0, 1):
         problems.append(f"fluidbed verify exited {rc}")

@@ -2,6 +2,7 @@
 // knob's sweep, on synthetic case files whose numbers are chosen so that every expected value
 // is exact arithmetic (reference: the definitions in suites.hpp / suites/README.md).
 #include "fluidbed/verification/suites.hpp"
+#include "fluidbed/solver/dem/system.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -37,9 +38,14 @@ const json* find(const json& table, const std::string& c, const std::string& kno
 
 }  // namespace
 
-TEST_CASE("failure outcome: invalid_argument is a refusal, any other error a stop", "[trade]") {
+TEST_CASE("failure outcome: invalid_argument is a refusal, an Instability a stop, else an error", "[trade]") {
   CHECK(std::string(v::failure_outcome(std::invalid_argument("dem.dt = 1 s"))) == "refused");
-  CHECK(std::string(v::failure_outcome(std::runtime_error("dem: unstable run"))) == "stopped");
+  CHECK(std::string(v::failure_outcome(fluidbed::dem::DemInstability("dem: unstable run"))) ==
+        "stopped");
+  CHECK(std::string(v::failure_outcome(fluidbed::Instability("fluid: unstable run"))) == "stopped");
+  // a bug is not an outcome: a JSON or range error must not satisfy an expected "stopped"
+  CHECK(std::string(v::failure_outcome(std::runtime_error("json: key not found"))) == "error");
+  CHECK(std::string(v::failure_outcome(std::out_of_range("vector::at"))) == "error");
 }
 
 TEST_CASE("trade table: errors against the finest run of each knob and against the PBM",

@@ -1,5 +1,6 @@
 // Volume-averaged fluid, Eqs. (4)-(5): see fluid.hpp for the equations and the scheme.
 #include "fluidbed/solver/cfd/fluid.hpp"
+#include "fluidbed/solver/instability.hpp"
 
 #include <algorithm>
 #include <tuple>
@@ -141,7 +142,7 @@ void FluidSolver::check_field_finite(std::span<const double> f, const char* name
   for (std::size_t c = 0; c < f.size(); ++c)
     if (!std::isfinite(f[c])) {
       const int ci = static_cast<int>(c);
-      throw std::runtime_error("fluid step " + std::to_string(step_count_ + 1) + " input: " +
+      throw Instability("fluid step " + std::to_string(step_count_ + 1) + " input: " +
                                name + " at " + cell_name(ci % grid_.nx, ci / grid_.nx) + " = " +
                                number(f[c]) + " is not finite");
     }
@@ -451,7 +452,7 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
     pattern_analysed_ = true;
     cholesky_.factorize(matrix_);
     if (cholesky_.info() != Eigen::Success)
-      throw std::runtime_error("fluid step " + std::to_string(step_count_) +
+      throw Instability("fluid step " + std::to_string(step_count_) +
                                ": Cholesky factorisation of the pressure matrix failed");
     solution_ = cholesky_.solve(rhs_);
     rep.iterations = 0;
@@ -576,7 +577,7 @@ void FluidSolver::check_result() const {
     if (bad(u_[f], max_plausible_velocity)) {
       const int i = static_cast<int>(f) % nxf, j = static_cast<int>(f) / nxf;
       const int ic = right_cell_of_xface(i) >= 0 ? right_cell_of_xface(i) : left_cell_of_xface(i);
-      throw std::runtime_error(prefix() + "x-velocity u on the left face of " + cell_name(ic, j) +
+      throw Instability(prefix() + "x-velocity u on the left face of " + cell_name(ic, j) +
                                " (x-face " + std::to_string(i) + ") = " + number(u_[f]) +
                                (std::isfinite(u_[f]) ? " exceeds " + number(max_plausible_velocity) +
                                                            " m/s in magnitude"
@@ -585,7 +586,7 @@ void FluidSolver::check_result() const {
   for (std::size_t f = 0; f < v_.size(); ++f)
     if (bad(v_[f], max_plausible_velocity)) {
       const int i = static_cast<int>(f) % nx, j = static_cast<int>(f) / nx;
-      throw std::runtime_error(prefix() + "y-velocity v on the bottom face of " +
+      throw Instability(prefix() + "y-velocity v on the bottom face of " +
                                cell_name(i, std::min(j, grid_.ny - 1)) + " (y-face " +
                                std::to_string(j) + ") = " + number(v_[f]) +
                                (std::isfinite(v_[f]) ? " exceeds " + number(max_plausible_velocity) +
@@ -595,7 +596,7 @@ void FluidSolver::check_result() const {
   for (std::size_t c = 0; c < p_.size(); ++c)
     if (!std::isfinite(p_[c])) {
       const int ci = static_cast<int>(c);
-      throw std::runtime_error(prefix() + "pressure p at " + cell_name(ci % nx, ci / nx) + " = " +
+      throw Instability(prefix() + "pressure p at " + cell_name(ci % nx, ci / nx) + " = " +
                                number(p_[c]) + " is not finite");
     }
 }

@@ -496,7 +496,7 @@ void CoupledRun::interval_step() {
          << static_cast<long>(explicit_drag_limit * ledger.min_relaxation_time /
                               dem_->config().dt)
          << ", e.g. a smaller coupling.relaxation_fraction or coarser fluid cells";
-      throw std::runtime_error(os.str());
+      throw Instability(os.str());
     }
     last_drag_y_ = ledger.drag_on_particles_y;
     last_max_Re_ = ledger.max_Re;
@@ -515,7 +515,7 @@ void CoupledRun::interval_step() {
          << " s; allowed range coupling.interval <= "
          << static_cast<long>(interval_ / last_fluid_.explicit_stability)
          << " (or coarser fluid cells)";
-      throw std::runtime_error(os.str());
+      throw Instability(os.str());
     }
     eps_old_ = eps_;
     fluid_steps_dt_ = dt_cfd();  // the next fluid step spans the DEM interval run below

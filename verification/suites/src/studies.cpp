@@ -227,22 +227,27 @@ std::vector<CaseSpec> extreme_cases() {
     c.extreme->U_over_umf = U_over_umf;
     return c;
   };
+  // A refusal or stop must name what causes it: the fragment its message must contain.
+  auto says = [](CaseSpec c, std::string fragment) {
+    c.extreme->expected_message = std::move(fragment);
+    return c;
+  };
   // --- time step against the contact limit (E = 1e7 Pa: limit ~9.5e-6 s for this bed)
   v.push_back(at_rest(extreme("dt-near-limit", "water-glass", cat({water, {"dem.dt=8.5e-6"}}),
                               "dt just below the contact stability limit", "stable-accurate",
                               Check::packed_at_rest, 0.01, 0.3, at_rest_reason), 0.8));
-  v.push_back(extreme("dt-beyond-limit", "water-glass", cat({water, {"dem.dt=1.5e-5"}}),
+  v.push_back(says(extreme("dt-beyond-limit", "water-glass", cat({water, {"dem.dt=1.5e-5"}}),
                       "dt 1.6x beyond the contact stability limit", "refused",
-                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
-  v.push_back(at_rest(extreme("dt-beyond-limit-forced", "water-glass",
+                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "dem.dt = 1.5e-05 s is beyond the contact stability limit"));
+  v.push_back(says(at_rest(extreme("dt-beyond-limit-forced", "water-glass",
                               cat({water, {"dem.dt=1.5e-5", "dem.allow_unstable_dt=true"}}),
                               "dt 1.6x beyond the limit, run anyway (dem.allow_unstable_dt)",
                               "stopped", Check::packed_at_rest, 0.01, 0.3, at_rest_reason),
-                      0.8));
-  v.push_back(extreme("paper-water-dt", "water-glass",
+                      0.8), "dem: unstable run: dem.dt = 1.5e-05 s is beyond the contact stability limit"));
+  v.push_back(says(extreme("paper-water-dt", "water-glass",
                       cat({short_fall, small_water, {"dem.dt=1e-5"}}),
                       "the paper's water setting: E = 1e8 Pa at dt = 1e-5 s", "refused",
-                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
+                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "dem.dt = 1e-05 s is beyond the contact stability limit"));
   // --- contact stiffness
   v.push_back(at_rest(extreme("very-soft-contacts", "water-glass",
                               cat({water, {"particles.E=1e5", "dem.E_wall=1e5"}}),
@@ -250,14 +255,14 @@ std::vector<CaseSpec> extreme_cases() {
                               "stable-accurate", Check::packed_at_rest, 0.01, 0.3,
                               at_rest_reason), 0.8));
   // Measured: the settling bed's overlap reaches 0.254 R at t = 0.022 s (limit 0.25 R).
-  v.push_back(extreme("too-soft-contacts", "water-glass",
+  v.push_back(says(extreme("too-soft-contacts", "water-glass",
                       cat({water, {"particles.E=1e4", "dem.E_wall=1e4"}}),
                       "contacts too soft for the bed's weight: E = 1e4 Pa (overlap > 0.25 R)",
-                      "stopped", Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
-  v.push_back(extreme("very-stiff-contacts", "water-glass",
+                      "stopped", Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "dem: unstable run: overlap/R"));
+  v.push_back(says(extreme("very-stiff-contacts", "water-glass",
                       cat({water, {"particles.E=1e11", "dem.E_wall=1e11"}}),
                       "very stiff contacts (E = 1e11 Pa) at the soft contacts' dt 5e-6 s",
-                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
+                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "dem.dt = 5e-06 s is outside the allowed range (0, "));
   v.push_back(at_rest(extreme("very-stiff-contacts-small-dt", "water-glass",
                               cat({water, {"particles.E=1e11", "dem.E_wall=1e11",
                                            "dem.dt=1.2e-7", "particles.count=100",
@@ -276,12 +281,12 @@ std::vector<CaseSpec> extreme_cases() {
                               "voidage at the packing limit in cells one diameter tall",
                               "stable-accurate", Check::packed_at_rest, 0.01, 0.3,
                               at_rest_reason), 0.9));
-  v.push_back(extreme("voidage-ceiling-above-1", "water-glass",
+  v.push_back(says(extreme("voidage-ceiling-above-1", "water-glass",
                       cat({water, {"fluid.eps_ceiling=1.2"}}), "a voidage limit outside (0, 1]",
-                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
-  v.push_back(extreme("voidage-floor-zero", "water-glass", cat({water, {"fluid.eps_floor=0"}}),
+                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "fluid.eps_ceiling = 1.2"));
+  v.push_back(says(extreme("voidage-floor-zero", "water-glass", cat({water, {"fluid.eps_floor=0"}}),
                       "a voidage floor of 0 (drag closures diverge)", "refused",
-                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
+                      Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "fluid.eps_floor = 0"));
   // --- cells against particles
   v.push_back(at_rest(extreme("cells-smaller-than-particle", "water-glass",
                               cat({water, {"fluid.nx=10", "fluid.ny=200"}}),
@@ -299,13 +304,13 @@ std::vector<CaseSpec> extreme_cases() {
                      "refused", Check::packs_at_grid, 0.05, 0.05,
                      "the fluid's explicit convection and diffusion diverge beyond the limit");
     c.U = 0.2;
-    v.push_back(c);
+    v.push_back(says(c, "coupling.interval = 2000 gives dt_cfd"));
   }
-  v.push_back(at_rest(extreme("coupling-beyond-relaxation", "water-glass",
+  v.push_back(says(at_rest(extreme("coupling-beyond-relaxation", "water-glass",
                               cat({water, {"coupling.interval=80"}}),
                               "dt_cfd beyond twice the smallest particle relaxation time",
                               "stopped", Check::packed_at_rest, 0.01, 0.3, at_rest_reason),
-                      0.8));
+                      0.8), "coupling: unstable run"));
   // --- Reynolds number
   v.push_back(extreme("tiny-particles", "water-glass",
                       cat({spread,
@@ -333,7 +338,7 @@ std::vector<CaseSpec> extreme_cases() {
                      "stopped", Check::packs_at_grid, 0.05, 0.3,
                      "the plug's drag load exceeds what the softened contacts can carry");
     d.U = 0.25;
-    v.push_back(d);
+    v.push_back(says(d, "dem: unstable run: overlap/R"));
   }
   {
     // Measured: the plug is driven into the top grid, wall overlap 0.39 R at t = 0.036 s.
@@ -342,7 +347,7 @@ std::vector<CaseSpec> extreme_cases() {
                      "stopped", Check::packs_at_grid, 0.05, 0.05,
                      "the drag load of a plug at 160 u_t drives it into the top grid");
     c.U = 20.0;
-    v.push_back(c);
+    v.push_back(says(c, "dem: unstable run: overlap/R"));
   }
   // --- density ratio
   v.push_back(extreme("near-neutral-buoyancy", "water-glass",
@@ -352,9 +357,9 @@ std::vector<CaseSpec> extreme_cases() {
                             "box.periodic_x=true"}}),
                       "density ratio 1.01 (rho_p = 1010 kg/m3 in water), dilute settling",
                       "stable-accurate", Check::batch_settling, 0.03, 0.3, settling_reason));
-  v.push_back(extreme("density-ratio-one", "water-glass",
+  v.push_back(says(extreme("density-ratio-one", "water-glass",
                       cat({water, {"material.rho_p=1000"}}), "rho_p = rho_f (no bed)",
-                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason));
+                      "refused", Check::packed_at_rest, 0.01, 0.3, at_rest_reason), "rho_p = 1000 is outside the allowed range"));
   // The PBM puts 70 um steel in air in the bubbling class from u_mf (u_K/u_D = 4.3 > 1), so a
   // fluidized state has no uniform-bed reference; the check is the bed held at 0.8 u_mf
   // (u_mf ~ 27 mm/s: a drag 800x the alumina's at the same packing). Measured: a 2 u_mf run of
@@ -365,12 +370,12 @@ std::vector<CaseSpec> extreme_cases() {
                               "stable-accurate", Check::packed_at_rest, 0.01, 0.1,
                               at_rest_reason), 0.8));
   // --- bad input
-  v.push_back(extreme("negative-diameter", "water-glass", cat({water, {"material.d=-2e-4"}}),
+  v.push_back(says(extreme("negative-diameter", "water-glass", cat({water, {"material.d=-2e-4"}}),
                       "a negative particle diameter", "refused", Check::packed_at_rest, 0.01,
-                      0.3, at_rest_reason));
-  v.push_back(extreme("unknown-key", "water-glass", cat({water, {"fluid.viscosity=1e-3"}}),
+                      0.3, at_rest_reason), "material.d = -0.0002 m is outside the allowed range"));
+  v.push_back(says(extreme("unknown-key", "water-glass", cat({water, {"fluid.viscosity=1e-3"}}),
                       "an unknown scene key", "refused", Check::packed_at_rest, 0.01, 0.3,
-                      at_rest_reason));
+                      at_rest_reason), "unknown scene key 'fluid.viscosity'"));
   return v;
 }
 
@@ -517,7 +522,9 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
     message = e.what();
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const bool as_expected = outcome == x.expected_outcome && outcome != "unstable-undetected";
+  const bool says_why = x.expected_message.empty() || message.find(x.expected_message) != std::string::npos;
+  const bool as_expected =
+      outcome == x.expected_outcome && outcome != "unstable-undetected" && says_why;
   const double err = std::isfinite(cr.measured) && std::isfinite(cr.reference) && cr.reference != 0
                          ? std::abs(cr.measured - cr.reference) / std::abs(cr.reference)
                          : std::numeric_limits<double>::quiet_NaN();
@@ -529,6 +536,7 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
                           {"tolerance", x.tolerance}};
   json entry{{"case", spec.name},        {"edge", x.edge},       {"setting", setting},
              {"expected_outcome", x.expected_outcome},           {"outcome", outcome},
+             {"expected_message", x.expected_message},
              {"message", message},       {"check", check},       {"wall_s", wall},
              {"reason", x.reason}};
   json rec{{"name", spec.name + "/outcome"},
@@ -540,9 +548,15 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
            {"theory", num(cr.reference)},
            {"paper", nullptr},
            {"error", num(err)},
-           {"error_kind", "relative"},
+           // "outcome": the verdict is details.outcome == details.expected_outcome, the message
+           // holding details.expected_message, and for stable-accurate the relative check
+           {"error_kind", "outcome"},
            {"tolerance", x.tolerance},
-           {"tolerance_reason", "outcome " + x.expected_outcome + " expected; " + x.reason},
+           {"tolerance_reason", "outcome " + x.expected_outcome + " expected" +
+                                    (x.expected_message.empty()
+                                         ? std::string()
+                                         : ", its message naming '" + x.expected_message + "'") +
+                                    "; " + x.reason},
            {"pass", as_expected},
            {"expected", "pass"},
            {"expected_reason", ""},
@@ -568,7 +582,9 @@ namespace fluidbed::verification {
 using json = nlohmann::json;
 
 const char* failure_outcome(const std::exception& e) {
-  return dynamic_cast<const std::invalid_argument*>(&e) ? "refused" : "stopped";
+  if (dynamic_cast<const std::invalid_argument*>(&e)) return "refused";
+  if (dynamic_cast<const Instability*>(&e)) return "stopped";
+  return "error";  // a bug (JSON, range, I/O...): never an outcome a case may expect
 }
 
 json trade_table(const std::vector<CaseSpec>& specs, const std::map<std::string, json>& cases,

@@ -23,6 +23,7 @@
 // Fluid coupling: write per-particle forces into particles().fx_ext/fy_ext/fz_ext (persistent),
 // or install set_external_force_hook(), called once per step after the drift with the new
 // positions and half-step velocities; read positions/velocities from particles().
+#include "fluidbed/solver/instability.hpp"
 #include "config.hpp"
 #include "contact_model.hpp"
 #include "neighbor_list.hpp"
@@ -39,9 +40,9 @@
 namespace fluidbed::dem {
 
 /// Thrown when a run goes unstable: names the quantity, the step and the particle and place.
-class DemInstability : public std::runtime_error {
+class DemInstability : public Instability {
  public:
-  using std::runtime_error::runtime_error;
+  using Instability::Instability;
 };
 
 /// Energies of the current state [J] (serial sums, diagnostic).

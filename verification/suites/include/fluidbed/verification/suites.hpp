@@ -55,6 +55,9 @@ struct ExtremeInfo {
   double tolerance = 0.02;           ///< relative, on the check
   double U_over_umf = 0;             ///< > 0: inlet = this x u_mf(eps0 measured) from t = 0
   std::string reason;                ///< why this check and tolerance
+  /// refused or stopped: a fragment the message must contain (the key or quantity it names);
+  /// a refusal or stop for another reason is not the expected outcome.
+  std::string expected_message;
 };
 
 /// The outcome a record is expected to have; the quick suite's test checks it.
@@ -141,7 +144,8 @@ nlohmann::json run_case(const CaseSpec& spec, const std::string& dir, const Case
 std::vector<nlohmann::json> aggregate_records(const std::vector<nlohmann::json>& cases);
 
 /// How a run that threw ended: "refused" (std::invalid_argument: a limit or a value checked
-/// before any step) or "stopped" (an instability detected during the run).
+/// before any step), "stopped" (fluidbed::Instability: an instability detected during the run)
+/// or "error" (anything else: a bug, which no expectation accepts).
 const char* failure_outcome(const std::exception& e);
 
 /// The trade study's table (results.json "trade"): one entry per run and trade id, with the
