@@ -24,3 +24,7 @@ add_test(NAME "verify:extremes-reduced"
                  density-ratio-one negative-diameter unknown-key coupling-beyond-fluid-limit
                  coupling-beyond-relaxation)
 set_tests_properties("verify:extremes-reduced" PROPERTIES TIMEOUT 600)
+
+# The gold records' comparison (verification/gold/gold.py) on synthetic drifts.
+add_test(NAME "verify:gold-compare"
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_gold.py)

@@ -6,12 +6,17 @@ Fails when a case is missing from the `extremes` table, when any outcome is
 "unstable-undetected" (a run that went wrong without a message: always a bug, issue 6), when
 an outcome differs from the one the suite declares (stable-accurate, refused, stopped), or when
 a refusal or stop does not carry the message fragment the suite declares for it (the key or
-quantity that causes it).
+quantity that causes it), or when a case drifts off the gold record
+(verification/gold/extremes.json).
 Usage: check_extremes.py FLUIDBED DIR CASE...
 """
 import json
+import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gold"))
+import gold  # noqa: E402
 
 OUTCOMES = {"stable-accurate", "refused", "stopped", "unstable-undetected"}
 
@@ -48,6 +53,9 @@ def main():
         print(f"{c:32s} {e['outcome']:20s} {e['message'][:110]}")
     if rc not in (0, 1):
         problems.append(f"fluidbed verify exited {rc}")
+    # The gold record of the whole matrix (gold.py); this run holds some of its cases.
+    with open(gold.gold_path("extremes", None), encoding="utf-8") as f:
+        problems += gold.compare(res, json.load(f), subset=True)
     for p in problems:
         print("PROBLEM:", p)
     print(f"{len(cases)} extremes cases, {len(problems)} problems")

@@ -2,13 +2,19 @@
 """Runs `fluidbed verify --suite quick --out DIR` and checks DIR/results.json.
 
 Fails when the harness breaks (the command crashes, a case fails to run, a key is missing, a
-scenario is absent) or when a record's pass flag differs from the outcome the suite declares
-for it (`expected`: pass, or fail with a reason). Usage: check_quick_suite.py FLUIDBED DIR
+scenario is absent), when a record's pass flag differs from the outcome the suite declares
+for it (`expected`: pass, or fail with a reason), or when a measured value drifts off its band
+of the gold record (verification/gold/quick.json, gold.py; re-bless with a reason when a change
+is intended). Usage: check_quick_suite.py FLUIDBED DIR
 """
 import json
 import math
+import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gold"))
+import gold  # noqa: E402
 
 REQUIRED = ["name", "scenario", "quantity", "measured", "theory", "paper", "error", "tolerance",
             "tolerance_reason", "pass", "expected", "wall_s", "run"]
@@ -51,6 +57,9 @@ def main():
             problems.append(f"{r['name']}: pass = {r.get('pass')} but expected {r.get('expected')}"
                             f" (measured {r.get('measured')}, theory {r.get('theory')},"
                             f" error {r.get('error')}, tolerance {r.get('tolerance')})")
+    # The gold record: every measured value within its band of the blessed run (gold.py).
+    with open(gold.gold_path("quick", None), encoding="utf-8") as f:
+        problems += gold.compare(res, json.load(f))
     seen = {r.get("scenario") for r in cases}
     for s in SCENARIOS - seen:
         problems.append(f"scenario {s} absent")
