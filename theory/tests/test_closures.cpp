@@ -1,4 +1,5 @@
-// Tier 1: table-driven reference values for every registered drag closure, plus limits.
+// Tier 1: table-driven reference values for every registered drag closure, plus limits
+// (difelice: the paper's Eq. (2) with the exponent of Eq. (3)).
 #include "fluidbed/theory/drag.hpp"
 
 #include <catch2/catch.hpp>

@@ -35,3 +35,7 @@ add_test(NAME "cli:plot"
 add_test(NAME "cli:verify-errors"
          COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_verify_errors.py $<TARGET_FILE:fluidbed>
                  ${CMAKE_CURRENT_BINARY_DIR}/verify-errors)
+# docs/equations.md (the paper's equations -> code -> tests) is generated from the Eq. tags.
+add_test(NAME "docs:equation-map-up-to-date"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_SOURCE_DIR}/ci/equation_map.py --check
+                 ${CMAKE_SOURCE_DIR}/docs/equations.md)

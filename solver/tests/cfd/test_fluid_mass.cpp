@@ -1,4 +1,4 @@
-// Fluid mass conservation with time-varying voidage (Eq. 4 summed over the domain):
+// Fluid mass conservation with time-varying voidage (Eq. (4) summed over the domain):
 //   sum_c (eps_new - eps_old) Omega / dt + outflow - inflow = 0
 // holds exactly for the discrete scheme (continuity is imposed per cell and the face fluxes
 // telescope), so it must close to the pressure solver's tolerance: 1e-8 of the inflow (brief)

@@ -1,4 +1,5 @@
-// Momentum exchange: drag equals the theory closure; the ledger closes to round-off.
+// Momentum exchange: drag equals the theory closure; the ledger closes to round-off (the fluid
+// loses what the particles gain, Eq. (6)).
 #include "fluidbed/solver/coupling/exchange.hpp"
 #include "fluidbed/theory/drag.hpp"
 #include "fluidbed/theory/constants.hpp"

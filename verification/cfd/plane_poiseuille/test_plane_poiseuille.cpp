@@ -1,4 +1,5 @@
-// Developed plane Poiseuille flow between no-slip side walls (eps = 1, beta = 0), uniform inlet:
+// Developed plane Poiseuille flow between no-slip side walls (eps = 1, beta = 0), uniform inlet
+// (the viscous term of the momentum equation, Eq. (5)):
 // far from the inlet the profile is u(x) = 1.5 U (1 - (2x/W - 1)^2), the laminar solution of the
 // Navier-Stokes equations between parallel plates (e.g. F. M. White, Viscous Fluid Flow, 3rd ed.,
 // Sect. 3-3.2), U the mean velocity. Tolerance 2 % (brief) at the cell centres of a row near the

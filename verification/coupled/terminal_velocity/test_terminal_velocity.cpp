@@ -1,4 +1,5 @@
-// One particle settling in still water and in still air reaches the closure's terminal speed.
+// One particle settling in still water and in still air reaches the closure's terminal speed:
+// the particle's equation of motion, Eq. (1), with the drag of Eqs. (2)-(3) and buoyancy.
 #include "../case_util.hpp"
 #include "fluidbed/solver/coupled_run.hpp"
 #include "fluidbed/theory/constants.hpp"
