@@ -264,11 +264,12 @@ def budget_text(budgets):
     return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
 
 
-def recommendation_text(base, recs, base_entry, measure):
+def recommendation_text(base, recs, base_entry, measure, convergence=()):
     """The plain-language recommendation of one base case, computed from `recs`.
 
     Returns [(budgets or None, case named or None, line)]: the first line describes the base
-    run; budgets that lead to the same run (or to none) are merged into one line.
+    run; budgets that lead to the same run (or to none) are merged into one line. A budget at
+    which the study is not converged (rd.converged_at) gets no advice but says why.
     """
     lines = []
     error_name = ERROR_NAMES[measure]
@@ -288,6 +289,17 @@ def recommendation_text(base, recs, base_entry, measure):
     lines.append((None, None, f"Budgets are on the {MEASURE_WORDS[measure]}."))
     groups = []  # [(list of budgets, rec)], consecutive budgets with the same run merged
     for rec in recs:
+        ok, worst = rd.converged_at(convergence, rec["budget"])
+        if not ok:
+            n = worst["next"]
+            lines.append(([rec["budget"]], None, (
+                f"Within {100 * rec['budget']:.0f} %: no advice, not converged: refining "
+                f"{worst['knob']} from {rd.setting_label(n)} ({n.get('case')}) to "
+                f"{rd.setting_label(worst['finest'])} ({worst['finest'].get('case')}) changes "
+                f"{worst['finest'].get('quantity', 'the quantity')} by "
+                f"{rd.fmt_percent(worst['change'])}, more than half the budget; a finer "
+                "study is needed before its errors can be trusted at this budget.")))
+            continue
         if groups and groups[-1][1]["point"] is rec["point"]:
             groups[-1][0].append(rec["budget"])
         else:
@@ -394,7 +406,21 @@ def section_trade(directory, fig_dir, figure_files):
         parts.append("<p><b>Recommendation</b> (computed from these runs):</p>")
         parts.append(f'<ul class="recommendation" id="recommend-{esc(safe)}">')
         recs = rd.recommendations(points, base_entry)
-        for budgets, case, line in recommendation_text(base, recs, base_entry, measure):
+        convergence = rd.trade_convergence(entries)
+        parts.append("<p>Convergence check (advice at budget B needs every knob's two finest "
+                     f"runs within {rd.CONVERGENCE_FRACTION:g} B of each other):</p>")
+        conv_rows = []
+        for c in convergence:
+            f, n = c["finest"], c["next"]
+            conv_rows.append([esc(c["knob"]), esc(f.get("case") if f else "-"),
+                              esc(n.get("case") if n else "-"),
+                              ("num", esc(rd.fmt_percent(c["change"]) if c["change"] is not None
+                                          else "a choice of method, not a refinement"
+                                          if c.get("categorical") else "no second run"))])
+        parts.append(table(["knob", "finest run", "next finest", "change"], conv_rows,
+                           table_id=f"convergence-{safe}"))
+        for budgets, case, line in recommendation_text(base, recs, base_entry, measure,
+                                                       convergence):
             attrs = ""
             if budgets is not None:
                 attrs = (f' data-budgets="{" ".join(f"{100 * b:g}" for b in budgets)}" '

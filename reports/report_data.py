@@ -440,6 +440,78 @@ def settings_text(settings):
     return ", ".join(parts)
 
 
+# Advice for an error budget B needs the study to be converged at B: for every knob, the
+# measured value of its finest run and of the next finest must differ by at most this fraction
+# of B (otherwise the "error against the finest" is not an error estimate at B at all) [-].
+CONVERGENCE_FRACTION = 0.5
+
+
+def _setting_size(entry):
+    """A number that orders a knob's settings (value_num, or the cell count of an AxB grid)."""
+    if _is_number(entry.get("value_num")):
+        return float(entry["value_num"])
+    value = str(entry.get("value", ""))
+    if "x" in value:
+        try:
+            a, b = value.split("x")
+            return float(a) * float(b)
+        except ValueError:
+            return None
+    grid = (entry.get("settings") or {}).get("grid")
+    if entry.get("knob") == "grid" and isinstance(grid, list) and len(grid) == 2:
+        return float(grid[0]) * float(grid[1])
+    return None
+
+
+def trade_convergence(entries):
+    """Per knob of one base case: the relative change of the measured value between the knob's
+    finest run (error_finest = 0) and the next finest (the nearest setting in log scale).
+    [{knob, finest, next, change}], change None where the knob has no second usable run or its
+    settings are not numbers (a choice of method, "categorical": not a refinement)."""
+    out = []
+    for knob in sorted({e.get("knob") for e in entries if e.get("knob")}):
+        members = [e for e in entries if e.get("knob") == knob and trade_usable(e)
+                   and _is_number(e.get("error_finest"))]
+        finest = next((e for e in members if e.get("is_finest")
+                       or e.get("case") == e.get("reference_case")
+                       or e["error_finest"] == 0), None)
+        others = [e for e in members if e is not finest]
+        if finest is None or not others:
+            out.append({"knob": knob, "finest": finest, "next": None, "change": None})
+            continue
+        sizes = [_setting_size(e) for e in [finest] + others]
+        if not all(s is not None and s > 0 for s in sizes):
+            # a choice between methods (voidage_method, fluid_dim as a label), not a
+            # refinement: there is no next finer setting to converge towards
+            out.append({"knob": knob, "finest": finest, "next": None, "change": None,
+                        "categorical": True})
+            continue
+        nearest = min(others, key=lambda e: abs(math.log(_setting_size(e) / sizes[0])))
+        out.append({"knob": knob, "finest": finest, "next": nearest,
+                    "change": abs(nearest["error_finest"])})
+    return out
+
+
+def setting_label(entry):
+    """A trade run's setting of its knob: its value, or for the base run its own setting."""
+    value = entry.get("value")
+    if value != "base":
+        return str(value)
+    setting = (entry.get("settings") or {}).get(entry.get("knob"))
+    if isinstance(setting, list):
+        return "x".join(str(v) for v in setting)
+    return f"base, {setting}" if setting is not None else "base"
+
+
+def converged_at(convergence, budget):
+    """(converged, the knob entry that is not, or None) at an error budget."""
+    worst = max((c for c in convergence if c["change"] is not None),
+                key=lambda c: c["change"], default=None)
+    if worst is None or worst["change"] <= CONVERGENCE_FRACTION * budget:
+        return True, None
+    return False, worst
+
+
 def recommendations(points, base_entry, budgets=ERROR_BUDGETS):
     """For each error budget, the cheapest point (from trade_points) whose error is within it.
 

@@ -14,6 +14,7 @@ JSON files and the rules stated in reports/README.md.
 import argparse
 import html.parser
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -176,9 +177,39 @@ def independent_front(points):
     return [(p["case"], p["knob"]) for p in front]
 
 
+def worst_refinement_change(entries):
+    """The largest change between a numeric knob's finest run (error_finest 0) and its nearest
+    setting (log scale), computed here independently of report_data (issue 13: advice only
+    where the study converges). Settings: value_num, else an AxB grid's cell count."""
+    def size(e):
+        if isinstance(e.get("value_num"), (int, float)):
+            return float(e["value_num"])
+        v = str(e.get("value", ""))
+        if "x" in v and all(p.isdigit() for p in v.split("x")):
+            return float(v.split("x")[0]) * float(v.split("x")[1])
+        g = (e.get("settings") or {}).get("grid")
+        return float(g[0]) * float(g[1]) if e.get("knob") == "grid" and g else None
+    worst = 0.0
+    for knob in {e.get("knob") for e in entries}:
+        ran = [e for e in entries if e.get("knob") == knob and e.get("measured") is not None
+               and isinstance(e.get("error_finest"), (int, float))
+               and isinstance(e.get("wall_s"), (int, float)) and e.get("outcome") != "refused"]
+        finest = [e for e in ran if e["error_finest"] == 0]
+        rest = [e for e in ran if e["error_finest"] != 0 or e is not finest[0]] if finest else []
+        rest = [e for e in rest if not finest or e is not finest[0]]
+        if not finest or not rest or any(size(e) is None or size(e) <= 0 for e in ran):
+            continue
+        f = size(finest[0])
+        near = min(rest, key=lambda e: abs(math.log(size(e) / f)))
+        worst = max(worst, abs(near["error_finest"]))
+    return worst
+
+
 def check_recommendations(base, points, entries, items):
     """Each budget's line names the cheapest run within it (computed here), with its speed-up
-    over the base run; or says plainly that no run is within it, with the base's error."""
+    over the base run; or says plainly that no run is within it, with the base's error; or,
+    where the study is not converged at the budget (a refinement changes the value by more
+    than half of it), gives no advice and says so."""
     base_walls = [e["wall_s"] for e in entries if e.get("is_base")
                   and isinstance(e.get("wall_s"), (int, float)) and e.get("measured") is not None]
     base_point = next((p for p in points if p["is_base"]), None)
@@ -189,6 +220,12 @@ def check_recommendations(base, points, entries, items):
         if len(lines) != 1:
             continue
         text, named = lines[0].get("text", ""), lines[0].get("data-case")
+        worst = worst_refinement_change(entries)
+        if worst > 0.5 * budget:
+            check(named == "" and "not converged" in text and f"{100 * worst:.2f} %" in text,
+                  f"{base} {tag} %: not converged (a refinement changes it by "
+                  f"{100 * worst:.2f} %), but the line says {text!r}")
+            continue
         within = [p for p in points if p["error"] <= budget]
         if not within:
             check(named == "" and "no run of this study is within" in text.lower()

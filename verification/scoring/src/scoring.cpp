@@ -428,14 +428,14 @@ std::vector<CurveLevel> curve_levels(std::span<const double> t, std::span<const 
     if (!w.empty()) {
       double sum = 0;
       for (double v : w) sum += v;
-      L.dp = sum / w.size();
-      L.eps_bed = eps_sum / w.size();
+      L.dp = sum / static_cast<double>(w.size());
+      L.eps_bed = eps_sum / static_cast<double>(w.size());
       const std::size_t h = w.size() / 2;
       if (h >= 1) {
         double a = 0, b = 0;
         for (std::size_t k = 0; k < h; ++k) a += w[k];
         for (std::size_t k = w.size() - h; k < w.size(); ++k) b += w[k];
-        L.drift = L.dp != 0 ? (b - a) / h / L.dp : 0.0;
+        L.drift = L.dp != 0 ? (b - a) / static_cast<double>(h) / L.dp : 0.0;
       }
     }
     levels.push_back(L);
@@ -468,7 +468,7 @@ CurveReading read_curve(std::span<const CurveLevel> levels, bool up, double W, d
   if (sxx > 0) {
     r.scale = sxy / sxx;
     double mean = 0;
-    for (double y : ys) mean += y / ys.size();
+    for (double y : ys) mean += y / static_cast<double>(ys.size());
     double ss_res = 0, ss_tot = 0;
     for (std::size_t k = 0; k < xs.size(); ++k) {
       ss_res += (ys[k] - r.scale * xs[k]) * (ys[k] - r.scale * xs[k]);
@@ -477,7 +477,7 @@ CurveReading read_curve(std::span<const CurveLevel> levels, bool up, double W, d
     r.packed_r2 = ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
   }
   if (!plateau_dp.empty()) {
-    r.plateau = plateau_sum / plateau_dp.size();
+    r.plateau = plateau_sum / static_cast<double>(plateau_dp.size());
     for (double v : plateau_dp) r.plateau_spread = std::max(r.plateau_spread, std::abs(v - r.plateau));
   }
   if (r.scale > 0 && r.plateau > 0 && W > 0) r.u_mf = inverse(r.plateau / (r.scale * W));

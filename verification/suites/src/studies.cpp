@@ -214,7 +214,7 @@ CaseSpec extreme(const std::string& name, const std::string& scene_name,
   c.doc = edge;
   c.duration = duration;
   c.sample_interval = duration / 50;
-  c.extreme = ExtremeInfo{edge, expected, check, tolerance, 0, reason};
+  c.extreme = ExtremeInfo{edge, expected, check, tolerance, 0, reason, ""};
   return c;
 }
 
