@@ -71,45 +71,47 @@ json make_record(const CaseSpec& spec, const std::string& scenario, const std::s
               {"details", std::move(details)}};
 }
 
+// The inlet schedule each scenario's scene starts with (Scenario::inlet).
+void inlet_step(const CaseSpec& spec, scene::Scene& s) {  // column: u1, then u2 from t_step
+  if (spec.u2 > 0) {
+    s.set("inlet.times=0," + str(spec.t_step));
+    s.set("inlet.velocities=" + str(spec.u1) + "," + str(spec.u2));
+  } else {
+    s.set("inlet.times=0");
+    s.set("inlet.velocities=" + str(spec.u1));
+  }
+}
+void inlet_closed(const CaseSpec&, scene::Scene& s) {
+  // A fluidization curve's levels are fractions of u_mf of the packed bed: the run sets them
+  // after packing (DriveHooks::inlet_from_bed); the bed packs with the inlet closed.
+  s.set("inlet.times=0");
+  s.set("inlet.velocities=0");
+}
+void inlet_packing_plug(const CaseSpec& spec, scene::Scene& s) {
+  // A rain-down packs the bed against the top grid at U_pack; the run itself drops the inlet
+  // at t_drop to U_over_umf x u_mf of the measured plug (rain_down_hooks).
+  s.set("inlet.times=0");
+  s.set("inlet.velocities=" + str(spec.U_pack));
+}
+void inlet_fixed(const CaseSpec& spec, scene::Scene& s) {
+  if (spec.U_pack > 0) {  // an extreme case: packs, then drops to U
+    s.set("inlet.times=0," + str(spec.t_drop));
+    s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
+  } else {
+    s.set("inlet.times=0");
+    s.set("inlet.velocities=" + str(spec.U));
+  }
+}
+
+/// The inlet the registry gives the case's scenario (Scenario::inlet, defined below).
+void scenario_inlet(const CaseSpec& spec, scene::Scene& s);
+
 scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
   scene::Scene s = scene::Scene::named(spec.scene);
   for (const auto& a : spec.sets) s.set(a);
   if (!closure.empty()) s.set("fluid.closure=" + closure);
   s.set("run.duration=" + str(spec.duration));
-  switch (spec.kind) {
-    case Kind::column:
-      if (spec.u2 > 0) {
-        s.set("inlet.times=0," + str(spec.t_step));
-        s.set("inlet.velocities=" + str(spec.u1) + "," + str(spec.u2));
-      } else {
-        s.set("inlet.times=0");
-        s.set("inlet.velocities=" + str(spec.u1));
-      }
-      break;
-    case Kind::fluidization_curve:
-      // The levels are fractions of u_mf of the packed bed: the run sets them after packing
-      // (DriveHooks::inlet_from_bed); the bed packs with the inlet closed.
-      s.set("inlet.times=0");
-      s.set("inlet.velocities=0");
-      break;
-    case Kind::regime:
-    case Kind::rain_down:
-    case Kind::extreme:
-      // A rain-down packs the bed against the top grid at U_pack; the run itself drops the
-      // inlet at t_drop to U_over_umf x u_mf of the measured plug (run_case).
-      if (spec.kind == Kind::rain_down) {
-        s.set("inlet.times=0");
-        s.set("inlet.velocities=" + str(spec.U_pack));
-      } else if (spec.U_pack > 0) {  // an extreme case: packs, then drops to U
-
-        s.set("inlet.times=0," + str(spec.t_drop));
-        s.set("inlet.velocities=" + str(spec.U_pack) + "," + str(spec.U));
-      } else {
-        s.set("inlet.times=0");
-        s.set("inlet.velocities=" + str(spec.U));
-      }
-      break;
-  }
+  scenario_inlet(spec, s);
   return s;
 }
 
@@ -1123,18 +1125,69 @@ DriveHooks curve_hooks(const CaseSpec& spec, const std::string& closure, const t
   return h;
 }
 
+/// What one scenario needs from the rest of the harness: its analysis's inputs.
+struct Analysis {
+  const CaseSpec& spec;
+  const Driven& d;
+  const std::string& closure;
+  const theory::Material& m;
+  const scene::Scene& s;
+  const theory::ParticleBed& bed;  ///< the PBM at the run's packed voidage
+  const std::string& extra_reason;
+  json& extra;                      ///< case.json "extra" (a rain-down's chosen velocity)
+};
+
+/// A scenario: its name in the records, the inlet its scene starts with, how it is sampled,
+/// the hooks of its drive and its analysis, or a runner of its own (the extremes). Adding a
+/// scenario is one Kind, one row of scenarios() and its functions.
+struct Scenario {
+  Kind kind;
+  const char* name;
+  void (*inlet)(const CaseSpec&, scene::Scene&);
+  bool sample_at_interval;  ///< sample every spec.sample_interval (else snapshot_interval)
+  bool keep_fields;         ///< voidage fields from spec.snapshot_from (the regime's bubbles)
+  DriveHooks (*hooks)(const CaseSpec&, const std::string& closure, const theory::Material&);
+  json (*analyse)(const Analysis&);
+  json (*run)(const CaseSpec&, const std::string& dir, const CaseOptions&);  ///< null: drive()
+};
+
+const std::vector<Scenario>& scenarios() {
+  static const std::vector<Scenario> table{
+      {Kind::column, "step-change", inlet_step, true, false, nullptr,
+       [](const Analysis& a) { return analyse_column(a.spec, a.d, a.bed, a.extra_reason); },
+       nullptr},
+      {Kind::regime, "regime", inlet_fixed, false, true, nullptr,
+       [](const Analysis& a) { return analyse_regime(a.spec, a.d, a.bed, a.extra_reason); },
+       nullptr},
+      {Kind::rain_down, "rain-down", inlet_packing_plug, false, false, rain_down_hooks,
+       [](const Analysis& a) { return analyse_rain_down(a.spec, a.d, a.closure, a.m, a.s, a.extra); },
+       nullptr},
+      {Kind::extreme, "extremes", inlet_fixed, false, false, nullptr, nullptr,
+       [](const CaseSpec& spec, const std::string& dir, const CaseOptions& o) {
+         return run_extreme_case(spec, dir, o.closure);
+       }},
+      {Kind::fluidization_curve, "fluidization-curve", inlet_closed, true, false, curve_hooks,
+       [](const Analysis& a) {
+         return analyse_curve(a.spec, a.d, a.closure, a.m, a.s, a.extra_reason);
+       },
+       nullptr},
+  };
+  return table;
+}
+
+const Scenario& scenario(Kind kind) {
+  for (const auto& sc : scenarios())
+    if (sc.kind == kind) return sc;
+  throw std::logic_error("suites: no scenario registered for this Kind");
+}
+
 }  // namespace
 
-const char* scenario_name(Kind kind) {
-  switch (kind) {
-    case Kind::column: return "step-change";
-    case Kind::regime: return "regime";
-    case Kind::rain_down: return "rain-down";
-    case Kind::extreme: return "extremes";
-    case Kind::fluidization_curve: return "fluidization-curve";
-  }
-  return "unknown";
-}
+namespace detail {
+void scenario_inlet(const CaseSpec& spec, scene::Scene& s) { scenario(spec.kind).inlet(spec, s); }
+}  // namespace detail
+
+const char* scenario_name(Kind kind) { return scenario(kind).name; }
 
 std::vector<CaseSpec> suite_cases(const std::string& suite) {
   if (suite == "quick") return quick_cases();
@@ -1148,35 +1201,22 @@ std::vector<CaseSpec> suite_cases(const std::string& suite) {
 
 json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& o) {
   fs::create_directories(dir);
-  if (spec.kind == Kind::extreme) return run_extreme_case(spec, dir, o.closure);
+  const Scenario& sc = scenario(spec.kind);
+  if (sc.run) return sc.run(spec, dir, o);
   const scene::Scene s = build_scene(spec, o.closure);
   const theory::Material m = scene::material(s.config());
   const std::string closure = s.config().fluid.closure;
-  const double interval = spec.kind == Kind::column || spec.kind == Kind::fluidization_curve
-                              ? spec.sample_interval : spec.snapshot_interval;
-  // Voidage fields for the regime's bubbles; the rain-down measures the particles (plug.csv).
-  const double fields_from = spec.kind == Kind::regime ? spec.snapshot_from : 1e300;
-  DriveHooks hooks;
-  if (spec.kind == Kind::rain_down) hooks = rain_down_hooks(spec, closure, m);
-  if (spec.kind == Kind::fluidization_curve) hooks = curve_hooks(spec, closure, m);
+  const double interval = sc.sample_at_interval ? spec.sample_interval : spec.snapshot_interval;
+  const double fields_from = sc.keep_fields ? spec.snapshot_from : 1e300;
+  const DriveHooks hooks = sc.hooks ? sc.hooks(spec, closure, m) : DriveHooks{};
   const Driven d = drive(spec, dir, o, interval, fields_from, hooks);
   const theory::ParticleBed bed(m, closure, d.eps0);
   const std::string extra_reason = spec.scene == "water-glass" && s.config().particles.E < 1e8
                                        ? water_contacts : "";
   json out{{"case", spec.name}, {"doc", spec.doc}, {"run", d.run_info}, {"extra", json::object()}};
-  json recs;
-  switch (spec.kind) {
-    case Kind::column: recs = analyse_column(spec, d, bed, extra_reason); break;
-    case Kind::regime: recs = analyse_regime(spec, d, bed, extra_reason); break;
-    case Kind::rain_down: {
-      json extra;
-      recs = analyse_rain_down(spec, d, closure, m, s, extra);
-      out["extra"] = extra;
-      break;
-    }
-    case Kind::fluidization_curve: recs = analyse_curve(spec, d, closure, m, s, extra_reason); break;
-    case Kind::extreme: break;  // run_extreme_case above
-  }
+  json extra = json::object();
+  json recs = sc.analyse(Analysis{spec, d, closure, m, s, bed, extra_reason, extra});
+  out["extra"] = extra;
   for (auto& r : recs) r["run"] = d.run_info;
   apply_expectations(spec, recs);
   out["records"] = recs;

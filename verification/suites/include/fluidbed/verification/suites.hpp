@@ -14,6 +14,10 @@
 
 namespace fluidbed::verification {
 
+/// The scenario of a case. Each has one row in the scenario registry (suites.cpp,
+/// scenarios()): its record name, its scene's inlet, its sampling, its drive hooks and its
+/// analysis (or a runner of its own). A new scenario is one value here, one row there and its
+/// functions; nothing else switches on the kind.
 enum class Kind {
   column,     ///< 1D column: step from packed (Eq. 7), steady voidage, step from steady, final
   regime,     ///< 2D bed at one velocity: steady voidage and spread, bubbles tracked
