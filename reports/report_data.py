@@ -446,8 +446,18 @@ def settings_text(settings):
 CONVERGENCE_FRACTION = 0.5
 
 
+# How a base run's own setting of a knob is read from its settings (the base run carries no
+# value_num): the knob's cell count, particle count or number.
+_BASE_SETTING = {
+    "grid": lambda s: s["grid"][0] * s["grid"][1],
+    "fluid_dim": lambda s: s["grid"][0],
+    "width": lambda s: s["particles"],
+}
+
+
 def _setting_size(entry):
-    """A number that orders a knob's settings (value_num, or the cell count of an AxB grid)."""
+    """A number that orders a knob's settings: value_num, the cell count of an AxB grid, or for
+    the base run its own setting; None for a choice between methods."""
     if _is_number(entry.get("value_num")):
         return float(entry["value_num"])
     value = str(entry.get("value", ""))
@@ -457,9 +467,13 @@ def _setting_size(entry):
             return float(a) * float(b)
         except ValueError:
             return None
-    grid = (entry.get("settings") or {}).get("grid")
-    if entry.get("knob") == "grid" and isinstance(grid, list) and len(grid) == 2:
-        return float(grid[0]) * float(grid[1])
+    settings, knob = entry.get("settings") or {}, entry.get("knob")
+    if entry.get("is_base") or value == "base":
+        try:
+            size = _BASE_SETTING[knob](settings) if knob in _BASE_SETTING else settings[knob]
+        except (KeyError, TypeError, IndexError):
+            return None
+        return float(size) if _is_number(size) else None
     return None
 
 
@@ -497,7 +511,12 @@ def setting_label(entry):
     value = entry.get("value")
     if value != "base":
         return str(value)
-    setting = (entry.get("settings") or {}).get(entry.get("knob"))
+    settings, knob = entry.get("settings") or {}, entry.get("knob")
+    if knob == "width" and "particles" in settings:
+        return f"base, {settings['particles']} particles"
+    if knob == "fluid_dim" and isinstance(settings.get("grid"), list):
+        return f"base, {settings['grid'][0]} x {settings['grid'][1]} cells"
+    setting = settings.get(knob)
     if isinstance(setting, list):
         return "x".join(str(v) for v in setting)
     return f"base, {setting}" if setting is not None else "base"

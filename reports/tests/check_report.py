@@ -187,8 +187,17 @@ def worst_refinement_change(entries):
         v = str(e.get("value", ""))
         if "x" in v and all(p.isdigit() for p in v.split("x")):
             return float(v.split("x")[0]) * float(v.split("x")[1])
-        g = (e.get("settings") or {}).get("grid")
-        return float(g[0]) * float(g[1]) if e.get("knob") == "grid" and g else None
+        s, knob = e.get("settings") or {}, e.get("knob")
+        if v != "base":
+            return None
+        if knob == "grid" and s.get("grid"):
+            return float(s["grid"][0]) * float(s["grid"][1])
+        if knob == "fluid_dim" and s.get("grid"):
+            return float(s["grid"][0])
+        if knob == "width":
+            return s.get("particles")
+        x = s.get(knob)
+        return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else None
     worst = 0.0
     for knob in {e.get("knob") for e in entries}:
         ran = [e for e in entries if e.get("knob") == knob and e.get("measured") is not None

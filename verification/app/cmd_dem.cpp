@@ -92,13 +92,15 @@ int run_dem(const DemOptions& o) {
     throw std::invalid_argument("dem: particles = " + std::to_string(*o.particles) +
                                 " is outside the allowed range [1, " +
                                 std::to_string(max_particles) + "]");
-  if (o.mode != "planar" && o.mode != "3d")
-    throw std::invalid_argument("dem: mode = '" + o.mode + "' is not allowed; allowed: planar, 3d");
+  // The scene's spelling (particles.mode): planar or full3d.
+  if (o.mode != "planar" && o.mode != "full3d")
+    throw std::invalid_argument("dem: --mode = '" + o.mode +
+                                "' is not allowed; allowed: planar, full3d (as particles.mode)");
   if (o.bench_steps < 0 || o.bench_steps > 10'000'000)
     throw std::invalid_argument("dem: bench-steps = " + std::to_string(o.bench_steps) +
                                 " is outside the allowed range [0, 10000000]");
   DemConfig config = scene.config;
-  config.mode = o.mode == "3d" ? Mode::full3d : Mode::planar;
+  config.mode = o.mode == "full3d" ? Mode::full3d : Mode::planar;
   if (o.dt) config.dt = *o.dt;
   config.allow_unstable_dt = o.allow_unstable_dt;
   DemSystem sys(config);  // validates every parameter (dt included) before anything runs
@@ -190,7 +192,8 @@ Subcommand dem_command() {
                            "threads for the particle loops (0: automatic, the free cores)");
             sub.add_option("--particles", o->particles, "number of particles (default: the paper's)");
             sub.add_option("--dt", o->dt, "time step [s] (default: the paper's)");
-            sub.add_option("--mode", o->mode, "planar (z locked, fast) | 3d (between walls)");
+            sub.add_option("--mode", o->mode,
+                           "planar (z locked, fast) | full3d (between walls), as particles.mode");
             sub.add_option("--out", o->out, "write bed.ckpt, bed.data (LAMMPS) and report.json here");
             sub.add_option("--from", o->from, "start from this checkpoint instead of packing");
             sub.add_option("--bench-steps", o->bench_steps, "steps timed on the settled bed");

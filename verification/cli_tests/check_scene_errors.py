@@ -60,6 +60,8 @@ expect_error(["run", "water-glass", *SMALL, "--out", "/proc/fluidbed-cannot-writ
              "--out /proc/fluidbed-cannot-write: cannot write there")
 expect_error(["run", "water-glass", "--set", "dem.dt=1e-5"],
              "dem.dt = 1e-05 s is outside the allowed range (0, ", "estimated before packing")
+expect_error(["dem", "--preset", "water-glass", "--mode", "3d"],
+             "--mode = '3d' is not allowed; allowed: planar, full3d")
 expect_error(["run", "--resume", "/nonexistent-run", "--duration", "1"],
              "--resume /nonexistent-run: not a run folder")
 
