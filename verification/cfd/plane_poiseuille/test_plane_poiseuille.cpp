@@ -8,6 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cfd_fields.hpp"
 
@@ -25,43 +29,79 @@ constexpr int max_steps = 20000;
 constexpr double poiseuille_peak = 1.5;         // u_max / U of plane Poiseuille flow
 constexpr double tolerance = 0.02;              // relative to the centre value, brief
 constexpr int rows_below_top = 3;               // checked row: near the outlet
+/// Smallest observed order accepted for a second-order scheme: 2 less 15 % for what the
+/// steady criterion and the entrance flow leave in the error [-].
+constexpr double min_order = 1.7;
 
-}  // namespace
+struct PoiseuilleErrors {
+  double centre = 0, max_profile = 0;  ///< relative to the centre velocity [-]
+  int steps = 0;
+  double change = 1;
+};
 
-TEST_CASE("plane Poiseuille profile between no-slip walls", "[cfd][poiseuille]") {
-  const FluidGrid g{nx, ny, width, height, 0.001, false};
+/// Runs the channel on nx x (2.5 nx) cells to steady state and measures the profile errors.
+PoiseuilleErrors run_poiseuille(int cells_x) {
+  const int cells_y = cells_x * ny / nx;
+  const FluidGrid g{cells_x, cells_y, width, height, 0.001, false};
   const double dx = g.dx(), dy = g.dy();
   const double dt = viscous_number * rho / (mu * (1 / (dx * dx) + 1 / (dy * dy)));
   FluidSolver solver(g, {rho, mu}, SideWall::no_slip);
   test::StepFields fields(g);
   solver.initialise_hydrostatic(fields.eps_new, U_mean);
   std::vector<double> v_prev = solver.v_faces();
-  int n = 0;
-  double change = 1;
-  for (; n < max_steps && change > steady_change; ++n) {
+  PoiseuilleErrors e;
+  for (; e.steps < max_steps * (cells_x / nx) * (cells_x / nx) + max_steps && e.change > steady_change;
+       ++e.steps) {
     solver.step(fields.input(dt, U_mean));
-    change = 0;
+    e.change = 0;
     for (std::size_t f = 0; f < v_prev.size(); ++f)
-      change = std::max(change, std::abs(solver.v_faces()[f] - v_prev[f]) / U_mean);
+      e.change = std::max(e.change, std::abs(solver.v_faces()[f] - v_prev[f]) / U_mean);
     v_prev = solver.v_faces();
   }
-  INFO("steps to steady: " << n << ", last change " << change);
-  REQUIRE(change <= steady_change);
-  const int j = ny - 1 - rows_below_top;
+  const int j = cells_y - 1 - rows_below_top * cells_y / ny;
   const double u_centre = poiseuille_peak * U_mean;
-  double max_error = 0;
-  for (int i = 0; i < nx; ++i) {
+  for (int i = 0; i < cells_x; ++i) {
     const double x = (i + 0.5) * dx, s = 2 * x / width - 1;
     const double u_ref = poiseuille_peak * U_mean * (1 - s * s);
-    const double err = std::abs(solver.uy_cell(j * nx + i) - u_ref) / u_centre;
-    max_error = std::max(max_error, err);
+    e.max_profile = std::max(e.max_profile,
+                             std::abs(solver.uy_cell(j * cells_x + i) - u_ref) / u_centre);
   }
-  // centre: the two cells straddling x = W/2 (nx even)
-  const double x_c = (nx / 2 + 0.5) * dx, s_c = 2 * x_c / width - 1;
+  // centre: the cell just right of x = W/2 (cells_x even)
+  const double x_c = (cells_x / 2 + 0.5) * dx, s_c = 2 * x_c / width - 1;
   const double centre_ref = poiseuille_peak * U_mean * (1 - s_c * s_c);
-  const double centre_error = std::abs(solver.uy_cell(j * nx + nx / 2) - centre_ref) / centre_ref;
-  WARN("Poiseuille: centre error " << centre_error << ", max profile error / u_max " << max_error
-                                   << " after " << n << " steps");
-  REQUIRE(centre_error < tolerance);
-  REQUIRE(max_error < tolerance);
+  e.centre = std::abs(solver.uy_cell(j * cells_x + cells_x / 2) - centre_ref) / centre_ref;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("plane Poiseuille profile between no-slip walls", "[cfd][poiseuille]") {
+  const PoiseuilleErrors e = run_poiseuille(nx);
+  INFO("steps to steady: " << e.steps << ", last change " << e.change);
+  REQUIRE(e.change <= steady_change);
+  INFO("centre error " << e.centre << ", max profile error / u_max " << e.max_profile);
+  REQUIRE(e.centre < tolerance);
+  REQUIRE(e.max_profile < tolerance);
+}
+
+TEST_CASE("plane Poiseuille: second-order convergence on three grids", "[cfd][poiseuille]") {
+  // The convergence table (deal.II step-7 style): the max profile error on 10 x 25, 20 x 50 and
+  // 40 x 100 cells and the observed order log2(e_h / e_h/2). The scheme is second order in
+  // space; the order must be at least min_order on both refinements.
+  std::vector<std::pair<int, PoiseuilleErrors>> rows;
+  for (int cells : {nx / 2, nx, 2 * nx}) rows.emplace_back(cells, run_poiseuille(cells));
+  std::ostringstream table;
+  table << "cells | max profile error | centre error | observed order (max) | steps\n";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& [cells, e] = rows[k];
+    table << cells << " x " << cells * ny / nx << " | " << e.max_profile << " | " << e.centre
+          << " | "
+          << (k ? std::to_string(std::log2(rows[k - 1].second.max_profile / e.max_profile)) : "-")
+          << " | " << e.steps << "\n";
+  }
+  INFO(table.str());
+  for (const auto& [cells, e] : rows) REQUIRE(e.change <= steady_change);
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    CHECK(std::log2(rows[k - 1].second.max_profile / rows[k].second.max_profile) >= min_order);
+  WARN(table.str());  // the table in the test log
 }
