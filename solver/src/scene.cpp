@@ -121,7 +121,8 @@ std::vector<Param> build_table() {
              "initial velocity components uniform in +- random_speed", true, true),
       flag(FIELD(packing, allow_unsettled), false,
            "carry on when settling reaches packing.max_time before the bed is at rest (a dilute "
-           "start, a resume that loads its particles); false: that is an error"),
+           "start that never settles, a test that places its particles itself); false: that is "
+           "an error"),
   };
   const auto add_dem_rows = [&t](bool box) {
     for (const auto& spec : dem::dem_param_specs()) {

@@ -373,11 +373,12 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
                             cells_.periodic_x};
   const cfd::FluidProperties props{material_.rho_f, material_.mu};
   const double dx = grid.dx(), dy = grid.dy();
-  const double viscous = 2.0 * material_.mu / material_.rho_f * (1.0 / (dx * dx) + 1.0 / (dy * dy));
+  // 1 / max_stable_dt = U / (dy/2) + viscous, the viscous part proportional to mu.
+  const double viscous = 1.0 / cfd::max_stable_dt(grid, props, 0.0);
   if (viscous * cfg.dt > 1.0)
     throw std::invalid_argument(
         "material.mu = " + num(material_.mu) + " Pa s is outside the allowed range (0, " +
-        num(material_.rho_f / (2.0 * cfg.dt * (1.0 / (dx * dx) + 1.0 / (dy * dy)))) +
+        num(material_.mu / (viscous * cfg.dt)) +
         "] Pa s for these fluid cells (" + num(dx) + " x " + num(dy) + " m) and dem.dt = " +
         num(cfg.dt) + " s: the fluid's explicit viscous limit; coarser cells (fluid.nx, "
         "fluid.ny) or a smaller dem.dt");
@@ -776,7 +777,7 @@ void CoupledRun::write_vtk(const std::string& dir, int index) const {
 namespace {
 
 /// The columns of timeseries.csv, in order: name, unit, meaning and the Sample field. The
-/// reference (docs/output.md) is generated from this table (`fluidbed run --columns`).
+/// reference (docs/output.md) is generated from this table (`fluidbed scene --output-reference`).
 const std::vector<SampleColumn>& columns_table() {
   static const std::vector<SampleColumn> table{
       {"t", "s", "run time: simulated time since the end of packing",
@@ -1043,8 +1044,7 @@ void CoupledRun::load_checkpoint(const std::string& dir) {
     inlet_.emplace(r.inlet_times, r.inlet_velocities,
                    static_cast<coupling::InletSchedule::Profile>(r.inlet_profile));
     fluid_->restore(r.fluid);
-    refresh_cell_fields();
-    weights_->update(dem_->particles().x, dem_->particles().y, dem_->particles().radius);
+    refresh_cell_fields();  // the cell weights are rebuilt at the next interval's start
   }
   const std::string name = summary_.scene;
   summary_ = r.summary;
