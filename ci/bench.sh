@@ -6,12 +6,11 @@
 # OUTDIR/peer.json (LAMMPS against our DEM step, one core each) and OUTDIR/machine.json.
 # Compare two runs with benchmarks/compare_baseline.py BASELINE_DIR OUTDIR.
 #
-# Bed size: FLUIDBED_BENCH_PARTICLES (default 2000, --quick 500) particles in the paper's boxes,
-# for both executables. Packing dominates the cost: on this 2-core machine (AMD EPYC, load ~1.5) the
-# full 15000-particle water bed took 7 min to pack for bm_dem_step alone; at 2000 particles
-# bm_dem_step took 2 min and bm_coupled 1000 particles 1 min, cold caches. Measured totals of
-# this script, cold caches: see benchmarks/README.md. Packed DEM beds are cached in
-# FLUIDBED_DEM_CACHE (default BUILD/dem-cache, one file per scene and size), coupled beds are not.
+# Bed size: the paper's beds (water-glass 15000, alumina-air 10000 particles) unless
+# FLUIDBED_BENCH_PARTICLES sets another count for every bed (--quick: 500). Packing is set-up,
+# not timed: about 65 s for the water bed on one core (packing.hpp's soft settling). Packed DEM
+# beds are cached in FLUIDBED_DEM_CACHE (default BUILD/dem-cache, one file per scene and size);
+# coupled beds are not. Measured totals of this script: see benchmarks/README.md.
 #
 # FLUIDBED_BUILD sets the build folder; FLUIDBED_BUILD_LOCK, if set, is a lock file the set-up
 # build runs under (flock), for machines shared with other builds.
@@ -37,10 +36,16 @@ else
   "$here/ci/setup.sh" "$build"
 fi
 
-if ((quick)); then default_n=500; else default_n=2000; fi
-export FLUIDBED_BENCH_PARTICLES="${FLUIDBED_BENCH_PARTICLES:-$default_n}"
-[[ $FLUIDBED_BENCH_PARTICLES =~ ^[1-9][0-9]*$ ]] ||
-  { echo "ci/bench.sh: FLUIDBED_BENCH_PARTICLES = '$FLUIDBED_BENCH_PARTICLES' is not a positive integer" >&2; exit 2; }
+if ((quick)); then export FLUIDBED_BENCH_PARTICLES="${FLUIDBED_BENCH_PARTICLES:-500}"; fi
+if [[ -n ${FLUIDBED_BENCH_PARTICLES:-} ]]; then
+  [[ $FLUIDBED_BENCH_PARTICLES =~ ^[1-9][0-9]*$ ]] ||
+    { echo "ci/bench.sh: FLUIDBED_BENCH_PARTICLES = '$FLUIDBED_BENCH_PARTICLES' is not a positive integer" >&2; exit 2; }
+fi
+# the peer needs LAMMPS (Debian's lammps, GRANULAR package): installed here when missing
+if ! command -v lmp > /dev/null && command -v apt-get > /dev/null && [[ $(id -u) == 0 ]]; then
+  echo "[bench] installing lammps (Debian) for the peer"
+  apt-get install -y -q lammps > /dev/null 2>&1 || echo "[bench] apt-get install lammps failed; peer.json gets a note"
+fi
 # Repeated runs of one benchmark on this VM spread by up to +-25 % (500-particle bed, serial
 # code, quiet machine); the median of the repetitions is what compare_baseline.py compares.
 reps="${FLUIDBED_BENCH_REPETITIONS:-5}"
@@ -53,7 +58,7 @@ out="$(cd "$out" && pwd)"
 started=$(date +%s)
 
 machine_json() {  # $1: phase (start | end)
-  "$py" - "$out/machine.json" "$1" "$here" "$FLUIDBED_BENCH_PARTICLES" "$quick" \
+  "$py" - "$out/machine.json" "$1" "$here" "${FLUIDBED_BENCH_PARTICLES:-0}" "$quick" \
     "$(( $(date +%s) - started ))" <<'PY'
 import json, os, subprocess, sys, time
 path, phase, repo, particles, quick, elapsed = sys.argv[1:7]
@@ -76,7 +81,7 @@ if phase == "start":
               "commit": git("rev-parse", "--short=12", "HEAD"),
               "tree_dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
               "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-              "particles": int(particles), "quick": quick == "1",
+              "particles": int(particles) or "paper", "quick": quick == "1",
               "repetitions": int(os.environ.get("FLUIDBED_BENCH_REPETITIONS", "5")),
               "loadavg_start": load})
 else:
@@ -88,7 +93,7 @@ PY
 }
 
 machine_json start
-echo "[bench] $FLUIDBED_BENCH_PARTICLES particles per bed, DEM cache $cache"
+echo "[bench] ${FLUIDBED_BENCH_PARTICLES:-paper-size} particles per bed, DEM cache $cache"
 for exe in bm_dem_step bm_coupled; do
   echo "[bench] $exe"
   "$build/benchmarks/$exe" --benchmark_out="$out/$exe.json" --benchmark_out_format=json \
@@ -98,7 +103,8 @@ done
 # Peer: LAMMPS on the settled water-glass bed that bm_dem_step used, at its dt, one core each
 # (as benchmarks/lammps/compare.sh does). Ours is `fluidbed dem --bench-steps` on that bed.
 scene=water-glass
-ckpt="$cache/$scene-$FLUIDBED_BENCH_PARTICLES.ckpt"
+if [[ -n ${FLUIDBED_BENCH_PARTICLES:-} ]]; then ckpt="$cache/$scene-$FLUIDBED_BENCH_PARTICLES.ckpt"; else ckpt="$cache/$scene.ckpt"; fi
+peer_n=$("$py" -c 'import sys; print(sys.argv[1] or 15000)' "${FLUIDBED_BENCH_PARTICLES:-}")
 dt=$("$py" - "$out/bm_dem_step.json" "$scene" <<'PY'
 import json, sys
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
@@ -109,13 +115,18 @@ else:
 PY
 )
 # about 2 s of our steps, 1e7 particle-steps at least
-steps=$(( 40000000 / FLUIDBED_BENCH_PARTICLES )); ((steps >= 1000)) || steps=1000
+steps=$(( 40000000 / peer_n )); ((steps >= 1000)) || steps=1000
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 echo "[bench] peer: $scene, dt = $dt s, $steps steps"
 rc=0
 OMP_NUM_THREADS=1 "$build/verification/fluidbed" dem --preset "$scene" --from "$ckpt" \
   --dt "$dt" --bench-steps "$steps" --out "$tmp" --json > "$tmp/ours.json" || rc=$?
 ((rc == 0 || rc == 3)) || { echo "ci/bench.sh: fluidbed dem failed (exit $rc)" >&2; exit 1; }
+# ours on 2 threads, same bed and steps (the thread scaling of the same run)
+rc=0
+"$build/verification/fluidbed" dem --preset "$scene" --from "$ckpt" --threads 2 \
+  --dt "$dt" --bench-steps "$steps" --json > "$tmp/ours2.json" || rc=$?
+((rc == 0 || rc == 3)) || { echo "ci/bench.sh: fluidbed dem --threads 2 failed (exit $rc)" >&2; exit 1; }
 lmp_bin=$(command -v lmp || true)
 if [[ -n $lmp_bin ]]; then
   read -r mass skin W H < <("$py" - "$tmp/bed.data" <<'PY'
@@ -134,13 +145,16 @@ PY
      -var skin "$skin") || echo "[bench] lmp failed (exit $?); peer.json gets a note"
 fi
 "$py" - "$out/peer.json" "$tmp/ours.json" "$tmp/lammps.log" "$scene" "$dt" "$steps" "$lmp_bin" \
-  "$FLUIDBED_BENCH_PARTICLES" <<'PY'
+  "$peer_n" "$tmp/ours2.json" <<'PY'
 import json, os, re, sys
-path, ours_path, log, scene, dt, steps, lmp, particles = sys.argv[1:9]
+path, ours_path, log, scene, dt, steps, lmp, particles, ours2_path = sys.argv[1:10]
 ours = json.load(open(ours_path))
+ours2 = json.load(open(ours2_path))
 p = {"peer": "LAMMPS GRANULAR, 1 core", "scene": scene, "dt": float(dt), "steps": int(steps),
      "particles": int(particles),
      "ours_ns_per_particle_step": ours["ns_per_particle_step"],
+     "ours_2_threads_ns_per_particle_step": ours2["ns_per_particle_step"],
+     "ours_speedup_2_threads": ours["ns_per_particle_step"] / ours2["ns_per_particle_step"],
      "peer_ns_per_particle_step": None, "ratio_peer_over_ours": None,
      "ours": "fluidbed dem --bench-steps, OMP_NUM_THREADS=1, same bed and dt",
      "peer_input": "benchmarks/lammps/in.settled_bed"}
@@ -162,7 +176,8 @@ if ours.get("unstable"):
     p["note"] = (p.get("note", "") + " ours went unstable: " + ours["unstable"]).strip()
 json.dump(p, open(path, "w"), indent=2)
 r = p["ratio_peer_over_ours"]
-print(f"[bench] peer: ours {p['ours_ns_per_particle_step']:.1f} ns/particle-step, "
+print(f"[bench] peer: ours {p['ours_ns_per_particle_step']:.1f} ns/particle-step "
+      f"(2 threads {p['ours_2_threads_ns_per_particle_step']:.1f}, x{p['ours_speedup_2_threads']:.2f}), "
       + (f"{p['peer']} {p['peer_ns_per_particle_step']:.1f}, ratio {r:.2f}" if r else p["note"]))
 PY
 
@@ -174,12 +189,12 @@ machine_json end
 baseline="$here/benchmarks/baseline"
 if [[ -f $baseline/machine.json && $out != "$baseline" ]]; then
   bn=$("$py" -c 'import json, sys; print(json.load(open(sys.argv[1])).get("particles"))' "$baseline/machine.json")
-  if [[ $bn == "$FLUIDBED_BENCH_PARTICLES" ]]; then
+  if [[ $bn == "${FLUIDBED_BENCH_PARTICLES:-paper}" ]]; then
     rc=0
     "$py" "$here/benchmarks/compare_baseline.py" "$baseline" "$out" --json "$out/compare.json" || rc=$?
     ((rc <= 1)) || exit "$rc"
   else
-    echo "[bench] not compared with $baseline: it has $bn particles per bed, this run $FLUIDBED_BENCH_PARTICLES"
+    echo "[bench] not compared with $baseline: it has $bn particles per bed, this run ${FLUIDBED_BENCH_PARTICLES:-paper}"
   fi
 fi
 echo "[bench] done in $(( $(date +%s) - started )) s: $out"

@@ -3,6 +3,10 @@ file(GLOB_RECURSE FLUIDBED_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 add_library(fluidbed_solver ${FLUIDBED_SOLVER_SOURCES})
 target_include_directories(fluidbed_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fluidbed_solver PUBLIC fluidbed_theory Eigen3::Eigen OpenMP::OpenMP_CXX)
+# -fno-math-errno: sqrt without the errno branch, so loops that take roots vectorise (no change
+# to any value). -ffp-contract=off: no fused multiply-add, so the instruction-set clones of the
+# pair loop (src/dem/force_sweep.cpp) and a -march=native build give the portable build's bits.
+target_compile_options(fluidbed_solver PRIVATE -fno-math-errno -ffp-contract=off)
 
 # DEM unit tests (Catch2 v2).
 if(BUILD_TESTING)

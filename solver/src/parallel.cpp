@@ -59,7 +59,7 @@ int threads_for(std::int64_t items) { return items < min_items ? 1 : max_threads
 
 void ensure_passive_wait(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
-  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  if (setenv("GOMP_SPINCOUNT", wait_spin_count, 0) != 0) return;
   execv("/proc/self/exe", argv);  // returns only on failure: run on with the runtime's default
 }
 

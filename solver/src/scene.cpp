@@ -119,6 +119,13 @@ std::vector<Param> build_table() {
              false, true),
       number(FIELD(packing, random_speed), "m/s", 0.05, 0, 10,
              "initial velocity components uniform in +- random_speed", true, true),
+      number(FIELD(packing, settle_stiffness), "-", 1.0, 0, 1,
+             "Young's moduli while the lattice falls, relative to the run's (then stiffened to "
+             "them, damped, and at rest once more undamped); 1: the run's own contacts",
+             false, true),
+      number(FIELD(packing, damping_time), "s", 0.0, 0, 10,
+             "time constant of the global viscous damping once the lattice has landed and "
+             "while stiffening; 0: none", true, true),
       flag(FIELD(packing, allow_unsettled), false,
            "carry on when settling reaches packing.max_time before the bed is at rest (a dilute "
            "start that never settles, a test that places its particles itself); false: that is "

@@ -126,6 +126,54 @@ TEST_CASE("results are bitwise independent of the thread count", "[determinism]"
   }
 }
 
+TEST_CASE("bitwise thread independence holds on periodic and mixed beds", "[determinism]") {
+  // the sweep's other code paths: periodic images, and two species of two radii (per-slot
+  // contact constants, per-particle radius and mass instead of the one-radius constants)
+  for (Mode mode : {Mode::planar, Mode::full3d}) {
+    for (bool mixed : {false, true}) {
+      std::int64_t touching = 0;  // pair contacts seen, summed over 30 samples of the run
+      auto run = [mode, mixed, &touching](int threads) {
+        fluidbed::parallel::set_max_threads(threads);
+        DemConfig c = small_box(mode);
+        c.parallel_min_particles = 0;
+        c.periodic_x = !mixed;
+        if (mixed) c.species.push_back(Species{1500, 5e7, 0.3});
+        DemSystem s(c);
+        PackingOptions o;
+        o.n_particles = 200;
+        o.radius = 1e-4;
+        o.random_speed = 0.5;
+        place_lattice(s, o);
+        if (mixed) {  // every third particle: species 1 at 0.8 R, same place and speed
+          DemSystem m(c);
+          const Particles& p = s.particles();
+          for (std::size_t i = 0; i < p.size(); ++i)
+            m.add_particle(p.x[i], p.y[i], p.z[i], i % 3 == 0 ? 0.8e-4 : 1e-4,
+                           i % 3 == 0 ? 1 : 0, p.vx[i], p.vy[i], p.vz[i]);
+          touching = 0;
+          for (int chunk = 0; chunk < 30; ++chunk) m.run(100), touching += m.contact_stats().pair_contacts;
+          return m.particles();
+        }
+        touching = 0;
+        for (int chunk = 0; chunk < 30; ++chunk) s.run(100), touching += s.contact_stats().pair_contacts;
+        return s.particles();
+      };
+      const Particles a = run(1);
+      const Particles b = run(2);
+      fluidbed::parallel::set_max_threads(0);
+      CHECK(a.x == b.x);
+      CHECK(a.y == b.y);
+      CHECK(a.z == b.z);
+      CHECK(a.vx == b.vx);
+      CHECK(a.wz == b.wz);
+      CHECK(a.wx == b.wx);
+      // the pair law ran: contacts existed during the run
+      WARN("pair contacts seen in 30 samples: " << touching);
+      CHECK(touching > 0);
+    }
+  }
+}
+
 TEST_CASE("planar mode keeps z = 0, v_z = 0 and only w_z", "[planar]") {
   DemSystem s = small_bed(Mode::planar, 150);
   s.run(3000);

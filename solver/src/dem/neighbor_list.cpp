@@ -107,7 +107,7 @@ void DemSystem::build_neighbors() {
   fresh.j.resize(np);
   fresh.shift_x.resize(np);
   fresh.hx.assign(np, 0.0), fresh.hy.assign(np, 0.0), fresh.hz.assign(np, 0.0);
-  // slot outputs of the multi-thread force pass (system.cpp); planar uses fx, fy, mz only
+  // slot outputs of the force sweep (force_sweep.hpp); planar uses fx, fy, mz only
   fresh.fx.assign(np, 0.0), fresh.fy.assign(np, 0.0), fresh.mz.assign(np, 0.0);
   if (config_.mode == Mode::full3d) {
     fresh.fz.assign(np, 0.0), fresh.mx.assign(np, 0.0), fresh.my.assign(np, 0.0);
@@ -171,6 +171,16 @@ void DemSystem::derive_pair_data() {
       nl.inc[static_cast<std::size_t>(fill[static_cast<std::size_t>(nl.j[k])]++)] =
           static_cast<std::int32_t>(k);
   }
+  nl.inc_pos.resize(np);
+  for (std::size_t q = 0; q < np; ++q) nl.inc_pos[static_cast<std::size_t>(nl.inc[q])] = static_cast<std::int32_t>(q);
+  for (auto* v : {&nl.ifx, &nl.ify, &nl.imz}) v->assign(np, 0.0);
+  if (config_.mode == Mode::full3d)
+    for (auto* v : {&nl.ifz, &nl.imx, &nl.imy}) v->assign(np, 0.0);
+  nl.owner.resize(np);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = static_cast<std::size_t>(nl.row_start[i]);
+         k < static_cast<std::size_t>(nl.row_start[i + 1]); ++k)
+      nl.owner[k] = static_cast<std::int32_t>(i);
   // per-slot contact constants
   nl.kn.resize(np);
   nl.cn.resize(np);
@@ -182,9 +192,9 @@ void DemSystem::derive_pair_data() {
       const ContactPairParams& cp = pair_params(p.species[i], p.species[j]);
       const double R_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
       const double m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      const double sqrt_R = std::sqrt(R_star);
-      nl.kn[k] = hertz_force_prefactor * cp.E_star * sqrt_R;
-      nl.cn[k] = cp.c_damp * std::sqrt(hertz_stiffness_prefactor * cp.E_star * sqrt_R * m_star);
+      const ContactCoefficients c = contact_coefficients(cp, R_star, m_star);
+      nl.kn[k] = c.kn;
+      nl.cn[k] = c.cn;
     }
   }
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -97,22 +98,24 @@ double settling_time_step(const DemSystem& sys, const PackingOptions& o) {
   return std::min(c.dt, t_c / o.steps_per_contact);
 }
 
-PackingResult settle(DemSystem& sys, const PackingOptions& o) {
-  PackingResult r;
-  const DemConfig& c = sys.config();
-  const double dt_run = c.dt;
-  r.dt_settle = settling_time_step(sys, o);
-  sys.set_dt(r.dt_settle);
+namespace {
+
+/// Runs checks of check_interval until the mean kinetic energy per particle is below the
+/// threshold and at least t_min [s] of this phase has passed, or until t_max; with tau > 0
+/// every step ends with the velocities scaled by exp(-dt/tau). Returns true when settled.
+bool run_until_quiet(DemSystem& sys, const PackingOptions& o, PackingResult& r, double t0,
+                     double t_min, double t_max, double tau, const char* phase,
+                     std::chrono::steady_clock::time_point& last_progress) {
   const Particles& p = sys.particles();
-  const double d = 2.0 * o.radius;
-  const double m = p.size() ? p.mass.front() : 0.0;
-  r.ke_threshold = o.ke_ratio * m * c.gravity * d;
-  const auto check_steps = std::max<std::int64_t>(1, std::llround(o.check_interval / c.dt));
-  const double min_time = o.min_time > 0 ? o.min_time : std::sqrt(2.0 * c.box_height / c.gravity);
-  const double t0 = sys.time();
-  auto last_progress = std::chrono::steady_clock::now();
+  const double dt = sys.config().dt;
+  const auto check_steps = std::max<std::int64_t>(1, std::llround(o.check_interval / dt));
+  const double damp = tau > 0 ? std::exp(-dt / tau) : 1.0;
+  const double phase_start = sys.time();
   while (true) {
-    sys.run(check_steps);
+    for (std::int64_t k = 0; k < check_steps; ++k) {
+      sys.step();
+      if (tau > 0) sys.scale_velocities(damp);
+    }
     r.steps += check_steps;
     const EnergyReport e = sys.energy();
     r.ke_per_particle =
@@ -121,16 +124,59 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
     if (o.progress) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_interval) {
-        o.progress(r.settle_time, r.ke_per_particle / r.ke_threshold, r.dt_settle);
+        o.progress(r.settle_time, r.ke_per_particle / r.ke_threshold, dt, phase);
         last_progress = now;
       }
     }
-    if (r.settle_time >= min_time && r.ke_per_particle < r.ke_threshold) {
-      r.converged = true;
-      break;
-    }
-    if (r.settle_time >= o.max_time) break;
+    if (sys.time() - phase_start >= t_min && r.ke_per_particle < r.ke_threshold) return true;
+    if (r.settle_time >= t_max) return false;
   }
+}
+
+}  // namespace
+
+PackingResult settle(DemSystem& sys, const PackingOptions& o) {
+  PackingResult r;
+  const DemConfig& c = sys.config();
+  const double dt_run = c.dt;
+  const double soft = o.settle_stiffness;
+  if (!(soft > 0 && soft <= 1)) {
+    std::ostringstream os;
+    os << "packing: settle_stiffness = " << soft << " is outside the allowed range (0, 1]";
+    throw std::invalid_argument(os.str());
+  }
+  // 1. the fall, at soft contacts (a larger dt: t_c ~ E^(-2/5)), undamped; once the top of
+  //    the lattice has landed (min_time), a global viscous damping quenches the bouncing
+  sys.set_stiffness_scale(soft);
+  r.dt_settle = settling_time_step(sys, o);
+  sys.set_dt(r.dt_settle);
+  const Particles& p = sys.particles();
+  const double d = 2.0 * o.radius;
+  const double m = p.size() ? p.mass.front() : 0.0;
+  r.ke_threshold = o.ke_ratio * m * c.gravity * d;
+  const double min_time = o.min_time > 0 ? o.min_time : std::sqrt(2.0 * c.box_height / c.gravity);
+  const double t0 = sys.time();
+  auto last_progress = std::chrono::steady_clock::now();
+  const double tau = o.damping_time;
+  bool quiet = run_until_quiet(sys, o, r, t0, min_time, tau > 0 ? min_time : o.max_time, 0.0,
+                               "fall", last_progress);
+  if (!quiet && tau > 0 && r.settle_time < o.max_time)
+    quiet = run_until_quiet(sys, o, r, t0, 0.0, o.max_time, tau, "damped", last_progress);
+  // 2. stiffen to the run's contacts in steps of stiffen_factor, damped, at the run's dt (the
+  //    bed is nearly at rest: no impacts to resolve)
+  sys.set_dt(dt_run);
+  for (double k = soft; quiet && k < 1.0;) {
+    k = std::min(1.0, k * o.stiffen_factor);
+    sys.set_stiffness_scale(k);
+    quiet = run_until_quiet(sys, o, r, t0, 0.0, r.settle_time + o.max_time, tau > 0 ? tau : 0.0,
+                            "stiffen", last_progress);
+  }
+  // 3. at rest without damping, at the run's own contacts and dt
+  sys.set_stiffness_scale(1.0);
+  if (quiet && (tau > 0 || soft < 1.0))
+    quiet = run_until_quiet(sys, o, r, t0, 0.0, r.settle_time + o.max_time, 0.0, "at rest",
+                            last_progress);
+  r.converged = quiet;
   sys.set_dt(dt_run);
   sys.freeze();
   const VoidageResult v = bed_voidage(sys);

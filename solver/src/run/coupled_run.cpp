@@ -154,6 +154,8 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   pack.max_time = scene_.config().packing.max_time;
   pack.lattice_fill = scene_.config().packing.lattice_fill;
   pack.random_speed = scene_.config().packing.random_speed;
+  pack.settle_stiffness = scene_.config().packing.settle_stiffness;
+  pack.damping_time = scene_.config().packing.damping_time;
   const auto t_pack = Clock::now();
   nlohmann::json packed;
   if (!packed_from.empty()) {
@@ -175,10 +177,11 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   }
   if (verbose_ && packed_from.empty()) {
     pack.progress_interval = scene_.config().run.progress_interval;
-    pack.progress = [&, max_time = pack.max_time](double t, double ke_ratio, double dt_settle) {
-      std::printf("[pack] settling %d particles: t = %.4f s simulated (limit %.4g s), "
-                  "kinetic energy %.3g x the settled threshold, dt_settle = %.3g s, %.0f s wall\n",
-                  pack.n_particles, t, max_time, ke_ratio, dt_settle, seconds_since(t_pack));
+    pack.progress = [&, max_time = pack.max_time](double t, double ke_ratio, double dt,
+                                                  const char* phase) {
+      std::printf("[pack] settling %d particles (%s): t = %.4f s simulated (limit %.4g s), "
+                  "kinetic energy %.3g x the settled threshold, dt = %.3g s, %.0f s wall\n",
+                  pack.n_particles, phase, t, max_time, ke_ratio, dt, seconds_since(t_pack));
       std::fflush(stdout);
     };
   }

@@ -26,10 +26,14 @@ int automatic_threads();
 /// Threads for a loop over `items` items: 1 below min_items, else max_threads().
 int threads_for(std::int64_t items);
 
-/// OpenMP's wait policy for this process: "passive" unless OMP_WAIT_POLICY or GOMP_SPINCOUNT
-/// was set by the user. The runtime reads it when the program loads, so a program that wants
+/// OpenMP's wait policy for this process: a bounded spin (GOMP_SPINCOUNT = wait_spin_count,
+/// then the thread sleeps) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT was set by the user. Fully
+/// passive (0) made two threads slower than one on the paper's water bed (44.6 against 37.2 ns
+/// per particle-step: each step's parallel regions woke sleeping threads); the runtime's own
+/// default spin is what made two concurrent runs 25-40x slower (issue 11); 30000 gave 24.3 ns. The runtime reads it when the program loads, so a program that wants
 /// it calls this first thing in main(): it sets the variable and re-executes itself once (argv
 /// unchanged). Returns only when nothing was to be done or the re-execution failed.
+inline constexpr const char* wait_spin_count = "30000";
 void ensure_passive_wait(char** argv);
 
 }  // namespace fluidbed::parallel

@@ -43,6 +43,7 @@ struct ParticlesSection {
 };
 struct PackingSection {
   double ke_ratio, max_time, lattice_fill, random_speed;  ///< [-], [s], [-], [m/s]
+  double settle_stiffness, damping_time;                  ///< [-], [s]
   bool allow_unsettled;
 };
 struct BoxSection {

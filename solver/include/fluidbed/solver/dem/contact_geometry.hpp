@@ -39,6 +39,20 @@ inline ContactGeometry<V2> planar_geometry(V2 d, double dist, double r_sum, V2 d
   return g;
 }
 
+/// Planar contact-point velocity in the basis (n, t), t = (-n_y, n_x): v_c = dv - wR e_z x n
+/// = (dv_x + wR n_y, dv_y - wR n_x), v_n = v_c . n, v_t = v_c . t. The pair loop and the
+/// planar walls (dv = v_i, wR = R_i w_i) both use it.
+struct PlanarKinematics {
+  double v_n = 0;  ///< [m/s], > 0 separating
+  double v_t = 0;  ///< [m/s], along t
+};
+inline PlanarKinematics planar_kinematics(double nx, double ny, double dvx, double dvy,
+                                          double wR) {
+  const double vcx = dvx + wR * ny;
+  const double vcy = dvy - wR * nx;
+  return {vcx * nx + vcy * ny, vcy * nx - vcx * ny};
+}
+
 /// 3D geometry, same conventions with wR = R_i w_i + R_j w_j as a vector.
 inline ContactGeometry<V3> full3d_geometry(V3 d, double dist, double r_sum, V3 dv, V3 wR) {
   ContactGeometry<V3> g;

@@ -1,13 +1,17 @@
 #pragma once
 // The contact law: the geometry (contact_geometry.hpp) is computed once and the sub-models are
-// applied in a fixed order, as in LAMMPS granular_model.h:
-//   1. normal elastic   normal_hertz.hpp         F_ne = 4/3 E* a delta
-//   2. normal damping   damping.hpp              F_n  = max(0, F_ne - c sqrt(S_n m*) v_n)
-//   3. tangential       tangential_mindlin.hpp   F_t  = -k_t xi - eta_t v_t  (xi: history)
-//   4. friction cap     coulomb.hpp              |F_t| <= mu F_n
-//   5. rolling          rolling_none.hpp         none
-// Returns the normal force magnitude and the tangential force on particle i; the caller forms
-// F_i = F_n n + F_t, F_j = -F_i, torque_i = -R_i n x F_t, torque_j = -R_j n x F_t.
+// applied in a fixed order, as LAMMPS's GranularModel composes its GranSubMod classes
+// (granular_model.h). Each sub-model is a policy type in its own header:
+//   1. normal elastic   normal_hertz.hpp         HertzNormal          F_ne = 4/3 E* a delta
+//   2. normal damping   damping.hpp              ViscoelasticDamping  F_n = max(0, F_ne - eta_n v_n)
+//   3. tangential       tangential_mindlin.hpp   MindlinTangential    F_t = -k_t xi - eta_t v_t
+//   4. friction cap     coulomb.hpp              CoulombFriction      |F_t| <= mu F_n
+//   5. rolling          rolling_none.hpp         NoRolling            none
+// ContactLaw<...>::evaluate is the one law of every contact: the vectorised pair loop, the
+// walls and the unit tests all call it (the force sweep, force_sweep.cpp). A new law is a new
+// policy header and one alias below.
+//
+// The caller forms F_i = F_n n + F_t, F_j = -F_i, torque_i = -R_i n x F_t, torque_j = -R_j n x F_t.
 #include "contact_geometry.hpp"
 #include "coulomb.hpp"
 #include "damping.hpp"
@@ -28,28 +32,84 @@ struct ContactPairParams {
   double e = 1;       ///< target restitution coefficient [-] (for reports)
 };
 
-/// Constants of the force sweep (system.cpp) that relate the tangential spring and dashpot to
-/// the normal ones for one interaction type: k_t = 8 G* a = kt * (4/3 E* sqrt(R*)) sqrt(delta)
-/// and eta_t = c sqrt(k_t m*) = eta_t_ratio * c sqrt(S_n m*).
+/// The constants of one interaction type that do not depend on the pair's size: the tangential
+/// spring and dashpot relative to the normal ones, and the friction coefficient.
 struct PairRatios {
-  double kt = 0;     ///< mindlin_stiffness_prefactor G* / (hertz_force_prefactor E*) = 6 G*/E*
-  double eta_t = 0;  ///< sqrt(mindlin_stiffness_prefactor G* / (hertz_stiffness_prefactor E*))
+  double kt = 0;     ///< k_t / (kn sqrt(delta)) [-] (MindlinTangential::ratio)
+  double eta_t = 0;  ///< eta_t / eta_n [-] (MindlinTangential::damping_ratio)
   double mu = 0;     ///< Coulomb friction coefficient [-]
 };
 
 inline PairRatios pair_ratios(const ContactPairParams& p) {
-  return {mindlin_stiffness_prefactor * p.G_star / (hertz_force_prefactor * p.E_star),
-          std::sqrt(mindlin_stiffness_prefactor * p.G_star / (hertz_stiffness_prefactor * p.E_star)),
-          p.mu};
+  return {MindlinTangential::ratio(p.G_star, p.E_star),
+          MindlinTangential::damping_ratio(p.G_star, p.E_star), p.mu};
 }
 
-template <class V>
-struct ContactForce {
-  double F_n = 0;  ///< normal force magnitude along n [N], >= 0
-  V F_t{};         ///< tangential force on i [N]
+/// Everything the law needs of one contact besides its geometry: the pair's constants at its
+/// R* and m* (precomputed per neighbour-list slot, or per wall contact).
+struct ContactCoefficients {
+  double kn = 0;  ///< HertzNormal::coefficient: F_ne = kn delta^(3/2) [N m^-3/2]
+  double cn = 0;  ///< ViscoelasticDamping::coefficient: eta_n = cn delta^(1/4)
+  PairRatios ratios;
 };
 
-/// One contact evaluation. `xi` is the pair's tangential history, updated in place.
+inline ContactCoefficients contact_coefficients(const ContactPairParams& p, double R_star,
+                                                double m_star) {
+  return {HertzNormal::coefficient(p.E_star, R_star),
+          ViscoelasticDamping::coefficient(p.c_damp, p.E_star, R_star, m_star), pair_ratios(p)};
+}
+
+/// Result of one evaluation: T is double for a planar contact (the component along the tangent
+/// t = (-n_y, n_x)) or V3.
+template <class T>
+struct ContactForce {
+  double F_n = 0;  ///< normal force magnitude along n [N], >= 0
+  T F_t{};         ///< tangential force on i [N]
+  T xi{};          ///< the spring after this step (history) [m]
+};
+
+template <class Normal, class Damping, class Tangential, class Friction, class Rolling>
+struct ContactLaw {
+  /// One contact: overlap delta >= 0, normal and tangential relative velocities of the contact
+  /// point (geometry), the stored spring already rotated onto the current tangent, and the
+  /// step over which the spring grows (0 on a first evaluation). No branches: the selects
+  /// compile to masks in the vectorised pair loop.
+  template <class T>
+  static ContactForce<T> evaluate(const ContactCoefficients& c, double delta, double v_n,
+                                  T v_t, T xi_rotated, double dt) {
+    ContactForce<T> out;
+    const double sd = std::sqrt(delta);
+    const double q = std::sqrt(sd);  // delta^(1/4)
+    // 1. normal elastic
+    const double F_ne = Normal::force(c.kn, delta, sd);
+    // 2. normal damping, clamped so the contact never attracts
+    const double eta_n = Damping::normal(c.cn, q);
+    out.F_n = Damping::damped_normal_force(F_ne, eta_n, v_n);
+    // 3. tangential spring with history
+    const double k_t = Tangential::stiffness(c.ratios.kt, c.kn, sd);
+    const double eta_t = Damping::tangential(c.ratios.eta_t, eta_n);
+    T xi = xi_rotated + dt * v_t;
+    T F_t = Tangential::template force<T>(k_t, eta_t, xi, v_t);
+    // 4. friction cap
+    Friction::cap(c.ratios.mu, out.F_n, k_t, eta_t, v_t, F_t, xi);
+    const bool frictional = c.ratios.mu > 0.0;
+    out.F_t = frictional ? F_t : T{};
+    out.xi = frictional ? xi : T{};
+    // 5. rolling
+    static_assert(!Rolling::active, "a rolling model needs the torque term in the sweep");
+    return out;
+  }
+};
+
+/// The solver's law: Hertz-Mindlin with a calibrated viscoelastic dashpot and Coulomb friction.
+using HertzMindlin =
+    ContactLaw<HertzNormal, ViscoelasticDamping, MindlinTangential, CoulombFriction, NoRolling>;
+
+/// One contact from its geometry and material constants (the walls and tests): the same five
+/// sub-models in the same order, evaluated on the contact radius a = sqrt(R* delta) instead of
+/// the per-slot coefficients (the walls' rounding is that of the solver before the pair loop
+/// was vectorised, so runs stayed bitwise the same). The spring xi is rotated onto the current
+/// tangent and updated in place.
 template <class V>
 inline ContactForce<V> evaluate_contact(const ContactPairParams& p, const ContactGeometry<V>& g,
                                         double R_star, double m_star, double dt, V& xi) {
@@ -60,8 +120,7 @@ inline ContactForce<V> evaluate_contact(const ContactPairParams& p, const Contac
   // 2. damping, clamped so the contact never attracts
   const double S_n = hertz_normal_stiffness(p.E_star, a);
   const double eta_n = dashpot_coefficient(p.c_damp, S_n, m_star);
-  const double F_n = F_ne - eta_n * g.v_n;
-  out.F_n = F_n > 0.0 ? F_n : 0.0;
+  out.F_n = ViscoelasticDamping::damped_normal_force(F_ne, eta_n, g.v_n);
   // 3. Mindlin tangential spring with history
   if (p.mu > 0.0) {
     const double k_t = mindlin_tangential_stiffness(p.G_star, a);
@@ -73,6 +132,7 @@ inline ContactForce<V> evaluate_contact(const ContactPairParams& p, const Contac
   } else {
     xi = V{};
   }
+  out.xi = xi;
   // 5. rolling: none (rolling_torque_none() == 0)
   return out;
 }

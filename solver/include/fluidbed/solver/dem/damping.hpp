@@ -22,6 +22,8 @@
 // Validity: 0 < e <= 1 (allowed range of the solver: [restitution_min, 1]); dashpot linear in
 // the normal relative velocity v_n (> 0 separating). Equivalent damping ratio of the linearised
 // contact: zeta = c/2 (used by the time-step stability criterion).
+#include "normal_hertz.hpp"
+
 #include <cmath>
 
 namespace fluidbed::dem {
@@ -48,5 +50,22 @@ double damping_coefficient(double e, DampingMapping mapping);
 inline double dashpot_coefficient(double c, double stiffness, double m_star) {
   return c * std::sqrt(stiffness * m_star);
 }
+
+/// The sub-model as a policy of ContactLaw (contact_model.hpp). Constant part of the pair:
+/// cn = c sqrt(2 E* sqrt(R*) m*), so eta_n = c sqrt(S_n m*) = cn delta^(1/4); the tangential
+/// dashpot eta_t = c sqrt(k_t m*) = eta_t_ratio eta_n with eta_t_ratio = sqrt(k_t / S_n).
+struct ViscoelasticDamping {
+  static double coefficient(double c, double E_star, double R_star, double m_star) {
+    return c * std::sqrt(hertz_stiffness_prefactor * E_star * std::sqrt(R_star) * m_star);
+  }
+  /// eta_n [N s/m] from cn and q = delta^(1/4).
+  static double normal(double cn, double q) { return cn * q; }
+  /// F_n = max(0, F_ne - eta_n v_n) [N]: the contact never attracts.
+  static double damped_normal_force(double F_ne, double eta_n, double v_n) {
+    const double F_n = F_ne - eta_n * v_n;
+    return F_n > 0.0 ? F_n : 0.0;
+  }
+  static double tangential(double eta_t_ratio, double eta_n) { return eta_t_ratio * eta_n; }
+};
 
 }  // namespace fluidbed::dem

@@ -14,17 +14,21 @@ namespace fluidbed::dem {
 struct PairList {
   std::vector<std::int32_t> row_start;  ///< CSR rows by i, size N+1
   std::vector<std::int32_t> j;          ///< partner (j > i)
+  std::vector<std::int32_t> owner;      ///< the row's particle i of each slot (derived)
   std::vector<double> shift_x;          ///< periodic image shift added to x_i - x_j [m]
   /// tangential displacement xi (history) [m]. Planar mode: xi = (hx, hy) and hz = s, the
   /// signed length of xi along the tangent t = (-n_y, n_x) of the step that stored it
   /// (xi = s t), so the rotation of the spring needs no square root.
   std::vector<double> hx, hy, hz;
-  // per-pair outputs of the last force pass on several threads: force on i, and n x F_t
-  // (torque lever); the one-thread pass scatters to the partners directly and leaves these.
+  // per-pair outputs of the last force sweep: force on i, and n x F_t (torque lever)
   std::vector<double> fx, fy, fz;
   std::vector<double> mx, my, mz;
-  // incoming: inc[inc_start[p] .. inc_start[p+1]) = the slots whose partner j is p, ascending
-  std::vector<std::int32_t> inc_start, inc;
+  // incoming: inc[inc_start[p] .. inc_start[p+1]) = the slots whose partner j is p, ascending;
+  // inc_pos[k] = the position of slot k in inc (derived). The force sweep writes each slot's
+  // outputs a second time at inc_pos (ifx, ify, ifz, imx, imy, imz), so that a particle reads
+  // its incoming pairs contiguously.
+  std::vector<std::int32_t> inc_start, inc, inc_pos;
+  std::vector<double> ifx, ify, ifz, imx, imy, imz;
   // contact constants of the slot's pair (derived from radii, masses and species, rebuilt
   // with the list and on checkpoint load): F_ne = kn delta^(3/2), eta_n = cn delta^(1/4), i.e.
   // kn = 4/3 E* sqrt(R*), cn = c sqrt(2 E* sqrt(R*) m*)

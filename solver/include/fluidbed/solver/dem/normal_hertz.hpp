@@ -39,4 +39,15 @@ inline double hertz_overlap_at_force(double E_star, double R_star, double force)
   return std::cbrt(std::pow(force / (hertz_force_prefactor * E_star * std::sqrt(R_star)), 2.0));
 }
 
+/// The sub-model as a policy of ContactLaw (contact_model.hpp). The pair's constant part is
+/// precomputed: kn = (4/3) E* sqrt(R*), so F_ne = kn delta sqrt(delta) (Eq. (4.23)) costs no
+/// square root beyond sqrt(delta), which the damping and the tangential spring share.
+struct HertzNormal {
+  static double coefficient(double E_star, double R_star) {
+    return hertz_force_prefactor * E_star * std::sqrt(R_star);
+  }
+  /// F_ne [N] from kn, delta and sd = sqrt(delta).
+  static double force(double kn, double delta, double sd) { return kn * delta * sd; }
+};
+
 }  // namespace fluidbed::dem

@@ -2,6 +2,16 @@
 // Initial packing (as in the paper, Sect. 3): particles on a regular lattice filling the box,
 // random velocities from a seeded RNG, settling under gravity until the mean kinetic energy per
 // particle falls below ke_ratio * m g d (the energy to lift one particle by one diameter).
+// Faster settling, opt-in (settle): the lattice falls with softer contacts (settle_stiffness)
+// at the larger dt they allow; after the fall a global viscous damping (damping_time) quenches
+// the bouncing; the bed is stiffened to the run's moduli, damped, at the run's dt; and it must
+// then be at rest undamped at the run's moduli. The defaults (1 and 0) are the plain settling
+// of the run's own contacts. Not the default because it changes what the packed bed does
+// later: the paper's water bed packed in 65 s instead of 340 s with eps0 0.4332 against 0.4317,
+// but the 600-particle glass column of verification/coupled/column_expansion then expanded to
+// a whole-bed voidage of 0.538 at 1.2 mm/s on seeds 1 and 2 (plain settling: 0.527, 0.528;
+// eps_eq 0.527), soft contacts without the damping gave the same 0.538, and three quick-suite
+// steady voidages fell 2-2.5 % low. The cause is not known yet.
 //
 // Voidage of the settled bed (bed_voidage): surface height h = mean over columns of width d of
 // the highest particle top (y + R) in the column; eps0 = 1 - V_s(y < h) / (W h D), with V_s the
@@ -31,10 +41,21 @@ struct PackingOptions {
   /// ever moves, so the paper's dt cannot resolve these impacts: see stability.hpp).
   double dt_settle = 0.0;
   double steps_per_contact = 10.0;  ///< [-] for the automatic dt_settle
+  /// Young's moduli while the lattice falls, relative to the run's [-] (1: the run's own). The
+  /// contact time grows as E^(-2/5), and dt_settle with it; the bed is then stiffened to the
+  /// run's moduli in steps of stiffen_factor, damped, at the run's dt, and must come to rest
+  /// once more undamped at the run's moduli before it counts as settled.
+  double settle_stiffness = 1.0;
+  double stiffen_factor = 3.16227766016838;  ///< [-] sqrt(10): two steps per decade
+  /// Time constant of the global viscous damping (v <- v exp(-dt/tau) each step) applied once
+  /// the lattice top has landed (after min_time) and while stiffening [s]; 0: none (the bed
+  /// comes to rest by its contacts' damping alone).
+  double damping_time = 0.0;
   /// Called at a KE check once at least progress_interval wall seconds have passed since the
   /// last call (empty: silent): settling time so far [s], mean KE per particle over the
-  /// threshold [-], dt_settle [s].
-  std::function<void(double t, double ke_over_threshold, double dt_settle)> progress;
+  /// threshold [-], the time step of the phase [s], the phase ("fall", "damped", "stiffen",
+  /// "at rest").
+  std::function<void(double t, double ke_over_threshold, double dt, const char* phase)> progress;
   double progress_interval = 5.0;  ///< [s] wall clock
 };
 

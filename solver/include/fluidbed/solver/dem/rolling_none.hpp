@@ -8,4 +8,10 @@ namespace fluidbed::dem {
 /// Rolling-resistance torque magnitude [N m]: identically zero for this model.
 inline constexpr double rolling_torque_none() { return 0.0; }
 
+/// The sub-model as a policy of ContactLaw (contact_model.hpp).
+struct NoRolling {
+  static constexpr bool active = false;
+  static constexpr double torque() { return rolling_torque_none(); }
+};
+
 }  // namespace fluidbed::dem

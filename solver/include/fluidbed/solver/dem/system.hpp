@@ -11,14 +11,12 @@
 //   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}                               (half kick)
 // Second order for conservative forces, symplectic, time reversible.
 //
-// Parallelism and determinism (OpenMP): on several threads, pass 1 loops over the rows i of the
-// half neighbour list, writes each pair's force to its own slot and sums row i's pairs for i;
-// pass 2 loops over particles and sums, in slot order, the pairs where the particle is the
-// partner j, adds the row sum, walls, gravity and external force, then kicks. On one thread a
-// single pass does the same: row i's forces go to i's sum and are added to the partners'
-// incoming sums (partners j > i, so a particle's incoming pairs are complete when its row comes)
-// and particle i is finished right after its row, in the same order of additions. No atomics,
-// no reductions over floating-point sums: bitwise the same result for any thread count.
+// Forces (src/dem/force_sweep.hpp): a vectorised loop over the half neighbour list's slots
+// evaluates each pair's contact law into the slot's own storage; a loop over particles sums,
+// in slot order, the particle's own row and the slots where it is the partner j, adds walls,
+// gravity and external force, and kicks. On several threads (OpenMP) each thread takes the
+// slots of its particles' rows, then, after a barrier, its particles. No atomics, no
+// reductions over floating-point sums: bitwise the same result for any thread count.
 //
 // Fluid coupling: write per-particle forces into particles().fx_ext/fy_ext/fz_ext (persistent),
 // or install set_external_force_hook(), called once per step after the drift with the new
@@ -93,6 +91,13 @@ class DemSystem {
 
   /// Sets a new time step (re-checked on the next step unless allow_unstable_dt).
   void set_dt(double dt);
+  /// Scales every Young's modulus (particles and walls) by `scale` in (0, 1] (1: the config's
+  /// own); the packing settles with softer contacts (packing.hpp). Re-checks dt on the next step.
+  void set_stiffness_scale(double scale);
+  double stiffness_scale() const { return stiffness_scale_; }
+  /// Multiplies every velocity and angular velocity by `factor` (global viscous damping of the
+  /// packing: factor = exp(-dt / tau) per step).
+  void scale_velocities(double factor);
   /// Zeroes all velocities and angular velocities.
   void freeze();
 
@@ -123,11 +128,10 @@ class DemSystem {
  private:
   template <Mode M>
   void step_impl();
-  template <Mode M>
+  /// The force sweep (src/dem/force_sweep.hpp) and the second half kick.
   void forces_and_kick(bool first_evaluation);
-  template <Mode M, bool Periodic, bool OneSpecies>
-  void forces_and_kick_impl(bool first_evaluation);
   void build_neighbors();
+  void build_contact_params();
   /// Incoming lists and per-slot contact constants of nl_ (after a build or a load).
   void derive_pair_data();
   void check_time_step();
@@ -144,8 +148,9 @@ class DemSystem {
   std::vector<PairRatios> pp_ratios_;
   std::vector<WallPlane> wall_planes_;
   PairList nl_;
-  /// per-particle pair-force sums of the force sweep (zero between steps), system.cpp
-  std::vector<double> acc_fx_, acc_fy_, acc_fz_, acc_lx_, acc_ly_, acc_lz_;
+  /// one-thread force sweep: incoming sums per particle (zero between steps) and the slot
+  /// outputs of one block of particles
+  std::vector<double> in_fx_, in_fy_, in_mz_, block_buffer_;
   /// per particle: touched a wall at the last evaluation (derived from the wall history)
   std::vector<std::uint8_t> wall_flag_;
   std::vector<double> whx_, why_, whz_;  ///< wall tangential history, [i * n_walls + w]
@@ -156,6 +161,7 @@ class DemSystem {
   bool forces_valid_ = false;
   bool dt_checked_ = false;
   double max_radius_ = 0;
+  double stiffness_scale_ = 1;
 };
 
 }  // namespace fluidbed::dem

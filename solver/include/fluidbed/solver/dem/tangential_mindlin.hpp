@@ -14,7 +14,10 @@
 // micro-slip is NOT modelled (the full Mindlin-Deresiewicz loading/unloading hysteresis is
 // replaced by the no-slip spring plus the Coulomb cap, Coulomb sub-model 4/5), which
 // Di Renzo & Di Maio (2004) show reproduces Maw, Barber & Fawcett (1976) oblique impacts.
+#include "normal_hertz.hpp"
 #include "vec.hpp"
+
+#include <cmath>
 
 namespace fluidbed::dem {
 
@@ -49,5 +52,33 @@ template <class V>
 V mindlin_tangential_force(double k_t, double eta_t, V xi, V v_t) {
   return (-k_t) * xi - eta_t * v_t;
 }
+
+/// Planar contacts carry their spring as one signed length s along the tangent t = (-n_y, n_x)
+/// of the step that stored it (xi = s t, stored as (hx, hy) = xi and hz = s). In the plane the
+/// rotation of project_history onto the new tangent is exact without a square root:
+/// xi -> sign(xi . t_new) |s| t_new. Returns the rotated s.
+inline double rotate_planar_history(double hx, double hy, double s, double nx, double ny) {
+  const double proj = hy * nx - hx * ny;  // xi . t_new
+  const double len = std::fabs(s);
+  return proj > 0.0 ? len : (proj < 0.0 ? -len : 0.0);
+}
+
+/// The sub-model as a policy of ContactLaw (contact_model.hpp): k_t = 8 G* a = kt_ratio kn
+/// sqrt(delta) with kt_ratio = 8 G* / ((4/3) E*) = 6 G*/E*. T is double (the planar tangent
+/// component) or V3.
+struct MindlinTangential {
+  static double ratio(double G_star, double E_star) {
+    return mindlin_stiffness_prefactor * G_star / (hertz_force_prefactor * E_star);
+  }
+  static double stiffness(double kt_ratio, double kn, double sd) { return kt_ratio * kn * sd; }
+  /// sqrt(k_t / S_n) = sqrt(8 G* / (2 E*)): the tangential dashpot relative to the normal one.
+  static double damping_ratio(double G_star, double E_star) {
+    return std::sqrt(mindlin_stiffness_prefactor * G_star / (hertz_stiffness_prefactor * E_star));
+  }
+  template <class T>
+  static T force(double k_t, double eta_t, T xi, T v_t) {
+    return mindlin_tangential_force(k_t, eta_t, xi, v_t);
+  }
+};
 
 }  // namespace fluidbed::dem

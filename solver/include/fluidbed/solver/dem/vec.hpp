@@ -25,6 +25,9 @@ inline V3 cross(V3 a, V3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+/// A planar tangential quantity is one signed component along the tangent (contact_model.hpp).
+inline double dot(double a, double b) { return a * b; }
+
 template <class V>
 double norm2(V a) {
   return dot(a, a);
