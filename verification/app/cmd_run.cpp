@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <unistd.h>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,7 @@ struct RunOptions {
   bool quiet = false;
   std::optional<int> threads;
   std::string from;
+  std::string pack_cache;
   std::string resume;
 };
 
@@ -106,7 +108,29 @@ int run_scene(const RunOptions& o) {
   theory::require_in_range("--duration", duration, 0.0, 1e6, "s");
   s.set_value("run.duration", duration, "--duration");  // what runs (the time estimate uses it)
   if (!o.out.empty()) require_writable(o.out);
-  CoupledRun run(s, !o.quiet, o.from);
+  std::string from = o.from;
+  std::string cache_entry, cache_tmp;
+  if (!o.pack_cache.empty()) {
+    if (!from.empty())
+      throw std::invalid_argument("run: --from and --pack-cache exclude each other");
+    require_writable(o.pack_cache);
+    const std::filesystem::path entry = std::filesystem::path(o.pack_cache) / packed_bed_key(s);
+    if (std::filesystem::exists(entry / "packed.ckpt") && std::filesystem::exists(entry / "packed.json")) {
+      from = entry.string();
+    } else {
+      cache_entry = entry.string();
+      cache_tmp = cache_entry + ".tmp." + std::to_string(::getpid());
+    }
+  }
+  CoupledRun run(s, !o.quiet, from);
+  if (!cache_entry.empty()) {  // packed here: into the cache, renamed into place when complete
+    std::filesystem::create_directories(cache_tmp);
+    run.save_packed_bed(cache_tmp);
+    std::error_code ec;
+    std::filesystem::rename(cache_tmp, cache_entry, ec);
+    if (ec) std::filesystem::remove_all(cache_tmp);  // another run stored the same bed first
+    if (!o.quiet) std::printf("[pack] cached in %s\n", cache_entry.c_str());
+  }
   run.run(duration, o.out);
   return 0;
 }
@@ -158,6 +182,10 @@ Subcommand run_command() {
             sub.add_option("--from", o->from,
                            "start from the packed bed of an earlier run folder (its packed.ckpt; "
                            "the packing keys must match)");
+            sub.add_option("--pack-cache", o->pack_cache,
+                           "folder of packed beds keyed by the packing keys and the commit: "
+                           "reuse the scene's bed if there, else pack it and store it there")
+                ->envname("FLUIDBED_PACK_CACHE");
             sub.add_option("--threads", o->threads,
                            "threads for the particle loops (sets run.threads; 0: automatic)");
             return [o] { return run_scene(*o); };

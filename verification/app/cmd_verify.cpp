@@ -54,6 +54,7 @@ struct VerifyOptions {
   std::string closure;
   std::string only_case;   // internal: run this one case in this process
   std::vector<std::string> select;  // run only these cases
+  std::vector<std::string> sets;    // KEY=VALUE applied to every case's scene after its own
   int jobs = 0;
   double checkpoint_every = -1;
   bool resume = false;
@@ -77,8 +78,9 @@ std::string last_line_with(const fs::path& p, const std::string& key) {
 
 int run_one(const VerifyOptions& o) {
   fluidbed::parallel::set_max_threads(1);
-  for (const auto& c : v::suite_cases(o.suite))
+  for (v::CaseSpec c : v::suite_cases(o.suite))
     if (c.name == o.only_case) {
+      c.sets.insert(c.sets.end(), o.sets.begin(), o.sets.end());
       v::CaseOptions co;
       co.closure = o.closure;
       co.verbose = true;
@@ -112,6 +114,10 @@ pid_t spawn_case(const VerifyOptions& o, const std::string& name, const fs::path
                                 "--out", dir.string(), "--checkpoint-every",
                                 std::to_string(o.checkpoint_every)};
   if (o.rescore) args.push_back("--rescore");
+  for (const auto& a : o.sets) {
+    args.push_back("--set");
+    args.push_back(a);
+  }
   if (!o.closure.empty()) {
     args.push_back("--closure");
     args.push_back(o.closure);
@@ -196,6 +202,20 @@ int run_suite(const VerifyOptions& o) {
     if (!known)
       throw std::invalid_argument("fluidbed verify: --closure " + o.closure +
                                   " is not a registered closure; allowed: " + names);
+  }
+  for (const auto& c : cases) {  // each --set on each selected case's scene, as the case will
+    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
+      continue;
+    scene::Scene s = scene::Scene::named(c.scene);
+    for (const auto& a : c.sets) s.set(a);
+    for (const auto& a : o.sets) {
+      try {
+        s.set(a);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("fluidbed verify: --set " + a + " (case " + c.name +
+                                    "): " + e.what());
+      }
+    }
   }
   if (o.rescore || o.resume) {  // the folder must hold this suite's results, if any
     const fs::path rj = fs::path(o.out) / "results.json";
@@ -372,6 +392,9 @@ Subcommand verify_command() {
             sub.add_option("--closure", o->closure,
                            "drag closure for every run and its PBM (default: the scenes')");
             sub.add_option("--only", o->select, "run only these cases (repeatable)");
+            sub.add_option("--set", o->sets,
+                           "KEY=VALUE on every case's scene, after the case's own settings "
+                           "(repeatable; recorded in each run's overrides)");
             sub.add_option("--jobs", o->jobs, "cases at a time (default: the number of cores)");
             sub.add_option("--checkpoint-every", o->checkpoint_every,
                            "wall seconds between checkpoints (default: paper 600, quick none)");

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""`fluidbed run SCENE --from DIR`: a run started from an earlier run's packed bed.
+"""`fluidbed run SCENE --from DIR` and `--pack-cache DIR`: a run from an earlier packed bed.
 
 Reference: the CoupledRun contract (coupled_run.hpp): the run from the packed bed is bitwise
 the run that packed it (same time series and final particles, byte for byte); a packing key
@@ -72,6 +72,32 @@ def main():
     p = run(exe, scene, "--out", os.path.join(work, "none"), "--from", os.path.join(work, "nowhere"))
     if p.returncode == 0 or "no packed bed there" not in p.stderr:
         problems.append(f"a folder without a packed bed was not refused: {p.stderr.strip()}")
+    # --pack-cache: the first run packs and stores the bed under its key, the second loads it;
+    # both are bitwise the run that packed; another packing key is another entry
+    cache = os.path.join(work, "cache")
+    c1, c2 = (os.path.join(work, n) for n in ("cached1", "cached2"))
+    for out in (c1, c2):
+        p = run(exe, scene, "--out", out, "--pack-cache", cache)
+        if p.returncode != 0:
+            problems.append(f"--pack-cache run failed: {p.stderr}")
+    entries = sorted(os.listdir(cache)) if os.path.isdir(cache) else []
+    if len(entries) != 1 or not os.path.isfile(os.path.join(cache, entries[0], "packed.ckpt")):
+        problems.append(f"the cache holds {entries}, not one packed bed")
+    for out in (c1, c2):
+        if not filecmp.cmp(os.path.join(a, "timeseries.csv"), os.path.join(out, "timeseries.csv"),
+                           shallow=False):
+            problems.append(f"{out}/timeseries.csv differs from the run that packed")
+    loaded = subprocess.run([exe, "run", scene, "--out", os.path.join(work, "cached3"),
+                             "--pack-cache", cache], capture_output=True, text=True)
+    if "[pack] loaded from " + os.path.join(cache, entries[0] if entries else "") not in loaded.stdout:
+        problems.append("a cache hit does not say where the bed was loaded from")
+    p = run(exe, scene, "--out", os.path.join(work, "cached4"), "--pack-cache", cache, "--set",
+            "packing.random_speed=0.02")
+    if p.returncode != 0 or len(os.listdir(cache)) != 2:
+        problems.append(f"another packing key did not get its own entry: {os.listdir(cache)}")
+    p = run(exe, scene, "--out", os.path.join(work, "both"), "--pack-cache", cache, "--from", a)
+    if p.returncode == 0 or "exclude each other" not in p.stderr:
+        problems.append(f"--from with --pack-cache was not refused: {p.stderr.strip()}")
     for m in problems:
         print("FAIL:", m)
     print("run --from:", "ok" if not problems else f"{len(problems)} problem(s)")

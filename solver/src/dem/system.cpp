@@ -69,6 +69,10 @@ void DemSystem::set_stiffness_scale(double scale) {
     throw std::invalid_argument(os.str());
   }
   if (scale == stiffness_scale_) return;
+  // the tangential springs keep their forces: k_t scales with E, so xi scales inversely
+  const double keep = stiffness_scale_ / scale;
+  for (auto* v : {&nl_.hx, &nl_.hy, &nl_.hz, &whx_, &why_, &whz_})
+    for (double& x : *v) x *= keep;
   stiffness_scale_ = scale;
   build_contact_params();
   derive_pair_data();  // the slots' kn, cn

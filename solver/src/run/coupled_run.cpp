@@ -103,9 +103,20 @@ nlohmann::json packing_keys(const scene::Scene& s) {
 }
 
 constexpr const char* packed_checkpoint = "packed.ckpt";
+/// FNV-1a, 64 bits (offset basis and prime of the specification).
+constexpr std::uint64_t fnv_offset = 14695981039346656037ULL, fnv_prime = 1099511628211ULL;
 constexpr const char* packed_record = "packed.json";
 
 }  // namespace
+
+std::string packed_bed_key(const scene::Scene& scene) {
+  const std::string text = packing_keys(scene).dump() + "|" + FLUIDBED_COMMIT;
+  std::uint64_t h = fnv_offset;
+  for (unsigned char c : text) h = (h ^ c) * fnv_prime;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
 
 CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::string& packed_from)
     : scene_(scene), verbose_(verbose) {

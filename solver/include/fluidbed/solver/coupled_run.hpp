@@ -96,6 +96,11 @@ std::string output_reference_markdown();
 void write_timeseries_header(std::ostream& out);
 void write_timeseries_row(std::ostream& out, const Sample& s);
 
+/// The name of a packed bed in a packing cache (`fluidbed run --pack-cache DIR`): a 64-bit
+/// FNV-1a hash, in hex, of the keys that define the packing (as packed.json records them) and
+/// of the commit that packs, so a cached bed is only reused by the code that packed it.
+std::string packed_bed_key(const scene::Scene& scene);
+
 class CoupledRun {
  public:
   /// Validates the scene and builds everything; packs the bed (deterministic for the seed).
