@@ -206,8 +206,13 @@ int run_suite(const VerifyOptions& o) {
   for (const auto& c : cases) {  // each --set on each selected case's scene, as the case will
     if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
       continue;
+    if (o.sets.empty()) break;
     scene::Scene s = scene::Scene::named(c.scene);
-    for (const auto& a : c.sets) s.set(a);
+    try {
+      for (const auto& a : c.sets) s.set(a);
+    } catch (const std::exception&) {
+      continue;  // a case that is refused by its own settings (extremes): its outcome to score
+    }
     for (const auto& a : o.sets) {
       try {
         s.set(a);

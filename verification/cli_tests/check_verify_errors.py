@@ -37,6 +37,10 @@ def main():
                  "--jobs = -3 is outside the allowed range [0, 1024]")
     expect_error("closure", ["--suite", "quick", "--closure", "nosuch"],
                  "--closure nosuch is not a registered closure", "beetstra")
+    expect_error("set-key", ["--suite", "quick", "--set", "fluid.viscosity=1"],
+                 "--set fluid.viscosity=1 (case glass-column)", "unknown scene key 'fluid.viscosity'")
+    expect_error("set-range", ["--suite", "extremes", "--set", "packing.settle_stiffness=2"],
+                 "--set packing.settle_stiffness=2", "outside the allowed range (0, 1]")
     # a folder of the quick suite, rescored as the paper suite
     other = os.path.join(work, "rescore")
     os.makedirs(other)
