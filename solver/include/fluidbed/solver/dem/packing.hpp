@@ -6,16 +6,16 @@
 // at the larger dt they allow; after the fall a global viscous damping (damping_time) quenches
 // the bouncing; the bed is stiffened to the run's moduli, damped, at the run's dt; and it must
 // then be at rest undamped at the run's moduli. The defaults (1 and 0) are the plain settling
-// of the run's own contacts. Not the default because it changes what the packed bed does
-// later: the paper's water bed packed in 65 s instead of 340 s with eps0 0.4332 against 0.4317,
-// but the 600-particle glass column of verification/coupled/column_expansion then expanded to
-// a whole-bed voidage of 0.538 at 1.2 mm/s on seeds 1 and 2 (plain settling: 0.527, 0.528;
-// eps_eq 0.527), soft contacts without the damping gave the same 0.538, and three quick-suite
-// steady voidages fell 2-2.5 % low. The cause is not known yet.
-//
-// Voidage of the settled bed (bed_voidage): surface height h = mean over columns of width d of
-// the highest particle top (y + R) in the column; eps0 = 1 - V_s(y < h) / (W h D), with V_s the
-// exact volume of the spheres below h (spherical caps for those cut by h) and D = box_depth.
+// of the run's own contacts. The springs keep their tangential forces through each stiffening.
+// Not the default yet. The paper's water bed packed in 65 s instead of 340 s on one thread (eps0
+// 0.4332 against 0.4317; measured before the springs kept their forces). Over seeds 1-3 the
+// steady voidage errors of three quick-suite records were, soft against plain (percent):
+// glass-2d-4.0 -1.74 -1.82 -1.41 against -1.49 -1.20 -1.82, alumina-2d-5.0 -1.86 -1.53
+// -2.42 against -1.73 -1.62 -1.97, glass-column -0.69 -0.78 -0.65 against -0.66 -0.68 -0.75:
+// no difference beyond the seeds' scatter. But with it as the default
+// the column test's rise from the packed bed came out -6.2 % (tolerance 5 %; plain, seeds 1
+// and 2: +1.7 %, -8.6 %), and alumina-2d-5.0 at seed 3 fails (tolerance 2 %). Those records
+// sit inside their own realisation scatter; their bands come first (issue 13).
 #include <functional>
 #include <cstdint>
 
