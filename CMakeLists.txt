@@ -35,12 +35,15 @@ find_package(Catch2 2 REQUIRED)
 include(CTest)
 include(Catch)
 
-# Source commit, recorded in every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE FLUIDBED_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FLUIDBED_COMMIT)
-  set(FLUIDBED_COMMIT "unknown")
-endif()
+# Source commit, recorded in every result file: stamped at every build (ci/commit_stamp.cmake),
+# so an incremental build after a pull records the commit it was built from, not the one it was
+# configured at. fluidbed::solver::commit() (solver/src/version.cpp) is its one reader.
+set(FLUIDBED_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/fluidbed_commit.h)
+add_custom_target(fluidbed_commit_stamp ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${FLUIDBED_COMMIT_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/ci/commit_stamp.cmake
+  BYPRODUCTS ${FLUIDBED_COMMIT_HEADER}
+  COMMENT "commit stamp")
 # The Python that sees Debian's NumPy and matplotlib (a pyenv python3 on PATH does not).
 set(FLUIDBED_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with NumPy and matplotlib (reports/)")
 

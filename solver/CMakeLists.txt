@@ -31,5 +31,7 @@ endif()
 
 # The coupled run writes JSON summaries and records the source commit.
 target_link_libraries(fluidbed_solver PUBLIC nlohmann_json::nlohmann_json)
-set_source_files_properties(src/run/coupled_run.cpp src/version.cpp PROPERTIES
-  COMPILE_DEFINITIONS FLUIDBED_COMMIT="${FLUIDBED_COMMIT}")
+add_dependencies(fluidbed_solver fluidbed_commit_stamp)
+set_source_files_properties(src/version.cpp PROPERTIES
+  OBJECT_DEPENDS ${FLUIDBED_COMMIT_HEADER}
+  COMPILE_DEFINITIONS FLUIDBED_COMMIT_HEADER="${FLUIDBED_COMMIT_HEADER}")

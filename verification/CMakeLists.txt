@@ -1,7 +1,7 @@
 # verification/: the verification cases (DEM, CFD, scenes) and the `fluidbed` CLI on top of all.
 add_executable(fluidbed app/main.cpp app/subcommands.cpp app/cmd_theory.cpp app/cmd_run.cpp app/cmd_dem.cpp app/cmd_verify.cpp app/cmd_report.cpp)
 target_link_libraries(fluidbed PRIVATE fluidbed_solver nlohmann_json::nlohmann_json CLI11::CLI11)
-target_compile_definitions(fluidbed PRIVATE FLUIDBED_COMMIT="${FLUIDBED_COMMIT}"
+target_compile_definitions(fluidbed PRIVATE
   FLUIDBED_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/reports/fluidbed_report.py"
   FLUIDBED_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/reports/run_plots.py"
   FLUIDBED_PYTHON="${FLUIDBED_PYTHON}")

@@ -1,6 +1,9 @@
 // Build identity, recorded in run summaries.
 #include "fluidbed/solver/version.hpp"
 
+#ifdef FLUIDBED_COMMIT_HEADER
+#include FLUIDBED_COMMIT_HEADER
+#endif
 #ifndef FLUIDBED_COMMIT
 #define FLUIDBED_COMMIT "unknown"
 #endif

@@ -3,6 +3,7 @@
 // against the PBM and writes DIR/results.json (records) with DIR/cases/<case>/ (time series,
 // voidage fields, case.json, log.txt). Exit status: 0 when every record has its expected outcome,
 // 1 when one does not, 2 when a case failed to run.
+#include "fluidbed/solver/version.hpp"
 #include "subcommand.hpp"
 #include "fluidbed/solver/parallel.hpp"
 #include "theory_json.hpp"
@@ -36,9 +37,6 @@
 
 extern char** environ;
 
-#ifndef FLUIDBED_COMMIT
-#define FLUIDBED_COMMIT "unknown"
-#endif
 
 namespace fluidbed::app {
 
@@ -356,7 +354,7 @@ int run_suite(const VerifyOptions& o) {
   json res{{"schema_version", 1},  // reports/report_data.py validates against it
            {"suite", o.suite},
            {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
-           {"commit", FLUIDBED_COMMIT},
+           {"commit", fluidbed::solver::commit()},
            {"wall_s", wall},
            {"jobs", jobs},
            {"passed", passed},

@@ -3,4 +3,3 @@ add_library(fluidbed_verify_suites src/suites.cpp src/studies.cpp)
 target_include_directories(fluidbed_verify_suites PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fluidbed_verify_suites PUBLIC fluidbed_verification fluidbed_solver
                       nlohmann_json::nlohmann_json)
-target_compile_definitions(fluidbed_verify_suites PRIVATE FLUIDBED_COMMIT="${FLUIDBED_COMMIT}")

@@ -1,3 +1,4 @@
+#include "fluidbed/solver/version.hpp"
 #include "fluidbed/solver/coupled_run.hpp"
 #include "fluidbed/solver/parallel.hpp"
 #include "fluidbed/solver/binary_io.hpp"
@@ -110,7 +111,7 @@ constexpr const char* packed_record = "packed.json";
 }  // namespace
 
 std::string packed_bed_key(const scene::Scene& scene) {
-  const std::string text = packing_keys(scene).dump() + "|" + FLUIDBED_COMMIT;
+  const std::string text = packing_keys(scene).dump() + "|" + std::string(fluidbed::solver::commit());
   std::uint64_t h = fnv_offset;
   for (unsigned char c : text) h = (h ^ c) * fnv_prime;
   char hex[17];
@@ -1006,7 +1007,7 @@ void CoupledRun::save_checkpoint(const std::string& dir) const {
                       {"dem_steps", summary_.dem_steps},
                       {"fluid_steps", summary_.fluid_steps},
                       {"coupling_interval", interval_},
-                      {"commit", FLUIDBED_COMMIT},
+                      {"commit", fluidbed::solver::commit()},
                       {"files", {"dem.ckpt", "run.ckpt"}}};
   std::ofstream(tmp / "checkpoint.json") << info.dump(2) << '\n';
   fs::remove_all(final_dir);
@@ -1096,7 +1097,7 @@ void CoupledRun::save_packed_bed(const std::string& dir) const {
   std::filesystem::create_directories(dir);
   dem_->save_checkpoint(dir + "/" + packed_checkpoint);
   nlohmann::json rec{{"keys", packing_keys(scene_)},
-                     {"commit", FLUIDBED_COMMIT},
+                     {"commit", fluidbed::solver::commit()},
                      {"packed_from", packed_from_.empty() ? nlohmann::json(nullptr)
                                                            : nlohmann::json(packed_from_)},
                      {"packing", {{"eps0", packing_.eps0},
@@ -1205,7 +1206,7 @@ void CoupledRun::run_until(double t_end, const std::string& out_dir) {
     nlohmann::json j{
         {"scene", summary_.scene},
         {"description", scene_.config().scene.description},
-        {"commit", FLUIDBED_COMMIT},
+        {"commit", fluidbed::solver::commit()},
         {"particles", dem_->size()},
         {"mode", scene_.config().particles.mode},
         {"closure", fluid_ ? scene_.config().fluid.closure : "none"},

@@ -5,6 +5,7 @@
 //    knob's sweep, with its wall time (trade_table).
 //  - "extremes": the stability matrix. Runs at the edges of the parameter space, each ending
 //    refused, stopped, stable and accurate, or (a bug) unstable and undetected.
+#include "fluidbed/solver/version.hpp"
 #include "internal.hpp"
 
 #include "fluidbed/solver/coupled_run.hpp"
@@ -22,9 +23,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#ifndef FLUIDBED_COMMIT
-#define FLUIDBED_COMMIT "unknown"
-#endif
 
 namespace fluidbed::verification::detail {
 
@@ -563,7 +561,7 @@ json run_extreme_case(const CaseSpec& spec, const std::string& dir, const std::s
            {"wall_s", wall},
            {"details", entry}};
   run_info["scene"] = spec.scene;
-  run_info["commit"] = FLUIDBED_COMMIT;
+  run_info["commit"] = fluidbed::solver::commit();
   run_info["wall_s"] = wall;
   run_info["overrides"] = spec.sets;
   rec["run"] = run_info;

@@ -1,5 +1,6 @@
 // The verification suites. Each case below is one coupled run; the comment above it says what
 // it checks, against which reference, with which tolerance and why (README.md repeats this).
+#include "fluidbed/solver/version.hpp"
 #include "fluidbed/theory/format.hpp"
 #include "fluidbed/verification/suites.hpp"
 
@@ -21,9 +22,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#ifndef FLUIDBED_COMMIT
-#define FLUIDBED_COMMIT "unknown"
-#endif
 
 namespace fluidbed::verification {
 
@@ -697,7 +695,7 @@ Driven drive(const CaseSpec& spec, const std::string& dir, const CaseOptions& o,
   d.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto& sum = run.summary();
   d.run_info = json{{"scene", sum.scene},
-                    {"commit", FLUIDBED_COMMIT},
+                    {"commit", fluidbed::solver::commit()},
                     {"dt", sum.dt_dem},
                     {"dt_cfd", sum.dt_cfd},
                     {"coupling_interval", sum.coupling_interval},

@@ -3,6 +3,7 @@
 // `fluidbed --version`.
 namespace fluidbed::solver {
 const char* version();
-/// The git commit the build was configured at ("unknown" outside a checkout).
+/// The git commit the build was made from, stamped at every build ("unknown" outside a
+/// checkout; ci/commit_stamp.cmake).
 const char* commit();
 }  // namespace fluidbed::solver
