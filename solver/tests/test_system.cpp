@@ -39,6 +39,17 @@ DemSystem small_bed(Mode mode, int n, std::uint64_t seed = 3) {
   return s;
 }
 
+/// Bitwise equality of the particle states of two runs (positions, velocities, spins).
+void check_same_state(const Particles& a, const Particles& b) {
+  CHECK(a.x == b.x);
+  CHECK(a.y == b.y);
+  CHECK(a.z == b.z);
+  CHECK(a.vx == b.vx);
+  CHECK(a.vy == b.vy);
+  CHECK(a.wz == b.wz);
+  CHECK(a.wx == b.wx);
+}
+
 }  // namespace
 
 TEST_CASE("bad parameters are refused naming key, value and range", "[config]") {
@@ -117,12 +128,7 @@ TEST_CASE("results are bitwise independent of the thread count", "[determinism]"
     const Particles a = run(1);
     const Particles b = run(2);
     fluidbed::parallel::set_max_threads(0);
-    CHECK(a.x == b.x);
-    CHECK(a.y == b.y);
-    CHECK(a.z == b.z);
-    CHECK(a.vx == b.vx);
-    CHECK(a.wz == b.wz);
-    CHECK(a.wx == b.wx);
+    check_same_state(a, b);
   }
 }
 
@@ -161,12 +167,7 @@ TEST_CASE("bitwise thread independence holds on periodic and mixed beds", "[dete
       const Particles a = run(1);
       const Particles b = run(2);
       fluidbed::parallel::set_max_threads(0);
-      CHECK(a.x == b.x);
-      CHECK(a.y == b.y);
-      CHECK(a.z == b.z);
-      CHECK(a.vx == b.vx);
-      CHECK(a.wz == b.wz);
-      CHECK(a.wx == b.wx);
+      check_same_state(a, b);
       // the pair law ran: contacts existed during the run
       WARN("pair contacts seen in 30 samples: " << touching);
       CHECK(touching > 0);
