@@ -295,3 +295,56 @@ TEST_CASE("thread policy: serial below the work threshold, the set count above",
   set_max_threads(0);
   CHECK(max_threads() >= 1);  // re-chosen from the load of the moment
 }
+
+TEST_CASE("soft settling packs to the plain settling's voidage", "[packing]") {
+  // Reference: the plain settling of the same beds (packing.hpp). Tolerance 0.005 on the mean
+  // eps0 over seeds 1-3: one 300-particle bed scatters by ~0.005 between realisations
+  // (verification/dem/planar_vs_3d/README.md), and soft settling is another realisation.
+  auto pack = [](std::uint64_t seed, double stiffness, double damping) {
+    DemConfig c;
+    c.box_width = 0.004;
+    c.box_height = 0.012;
+    c.dt = 1e-6;
+    DemSystem s(c);
+    PackingOptions o;
+    o.n_particles = 300;
+    o.radius = 1e-4;
+    o.seed = seed;
+    o.settle_stiffness = stiffness;
+    o.damping_time = damping;
+    const PackingResult r = pack_bed(s, o);
+    CHECK(r.converged);
+    CHECK(s.stiffness_scale() == 1.0);  // the run's own contacts at the end
+    CHECK(s.config().dt == c.dt);
+    return r.eps0;
+  };
+  constexpr int n_seeds = 3;
+  double plain = 0, soft = 0;
+  for (std::uint64_t seed = 1; seed <= n_seeds; ++seed) {
+    plain += pack(seed, 1.0, 0.0) / n_seeds;
+    soft += pack(seed, 0.1, 5e-3) / n_seeds;
+  }
+  INFO("mean eps0 plain " << plain << ", soft " << soft);
+  CHECK(std::fabs(soft - plain) < 0.005);
+}
+
+TEST_CASE("settling options out of range are refused by name", "[packing]") {
+  DemConfig c;
+  c.box_width = 0.004;
+  c.box_height = 0.012;
+  DemSystem s(c);
+  PackingOptions o;
+  o.n_particles = 10;
+  o.radius = 1e-4;
+  place_lattice(s, o);
+  o.settle_stiffness = 0.0;
+  CHECK_THROWS_WITH(settle(s, o), Catch::Contains("settle_stiffness = 0") &&
+                                      Catch::Contains("(0, 1]"));
+  o.settle_stiffness = 0.1;
+  o.stiffen_factor = 1.0;
+  CHECK_THROWS_WITH(settle(s, o), Catch::Contains("stiffen_factor = 1") &&
+                                      Catch::Contains("(1, inf)"));
+  o.stiffen_factor = 3.0;
+  o.damping_time = -1.0;
+  CHECK_THROWS_WITH(settle(s, o), Catch::Contains("damping_time = -1"));
+}

@@ -160,6 +160,8 @@ void DemSystem::load_checkpoint(const std::string& path) {
   forces_valid_ = (flags & 2) != 0;
   visit_state(r, p_, nl_);
   r.vec(whx_), r.vec(why_), r.vec(whz_);
+  one_radius_ = std::all_of(p_.radius.begin(), p_.radius.end(),
+                            [&](double x) { return x == p_.radius.front(); });
   dt_checked_ = false;
   (void)dt;
   // Planar checkpoints written before hz held the signed spring length s (xi = s t, see

@@ -140,11 +140,14 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
   const DemConfig& c = sys.config();
   const double dt_run = c.dt;
   const double soft = o.settle_stiffness;
-  if (!(soft > 0 && soft <= 1)) {
+  const auto refuse = [](const char* key, double value, const char* range) {
     std::ostringstream os;
-    os << "packing: settle_stiffness = " << soft << " is outside the allowed range (0, 1]";
+    os << "packing: " << key << " = " << value << " is outside the allowed range " << range;
     throw std::invalid_argument(os.str());
-  }
+  };
+  if (!(soft > 0 && soft <= 1)) refuse("settle_stiffness", soft, "(0, 1]");
+  if (!(o.damping_time >= 0)) refuse("damping_time", o.damping_time, "[0, inf) s");
+  if (soft < 1 && !(o.stiffen_factor > 1)) refuse("stiffen_factor", o.stiffen_factor, "(1, inf)");
   // 1. the fall, at soft contacts (a larger dt: t_c ~ E^(-2/5)), undamped; once the top of
   //    the lattice has landed (min_time), a global viscous damping quenches the bouncing
   sys.set_stiffness_scale(soft);
@@ -168,8 +171,8 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
   for (double k = soft; quiet && k < 1.0;) {
     k = std::min(1.0, k * o.stiffen_factor);
     sys.set_stiffness_scale(k);
-    quiet = run_until_quiet(sys, o, r, t0, 0.0, r.settle_time + o.max_time, tau > 0 ? tau : 0.0,
-                            "stiffen", last_progress);
+    quiet = run_until_quiet(sys, o, r, t0, 0.0, r.settle_time + o.max_time, tau, "stiffen",
+                            last_progress);
   }
   // 3. at rest without damping, at the run's own contacts and dt
   sys.set_stiffness_scale(1.0);

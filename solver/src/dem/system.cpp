@@ -115,6 +115,7 @@ std::size_t DemSystem::add_particle(double x, double y, double z, double radius,
   why_.resize(p_.size() * nw, 0.0);
   whz_.resize(p_.size() * nw, 0.0);
   max_radius_ = std::max(max_radius_, radius);
+  one_radius_ = p_.size() == 1 || (one_radius_ && radius == p_.radius.front());
   need_build_ = true;
   forces_valid_ = false;
   dt_checked_ = false;
@@ -272,8 +273,7 @@ void DemSystem::forces_and_kick(bool first_evaluation) {
   for (auto* v : {&in_fx_, &in_fy_, &in_mz_})
     if (v->size() != nu) v->assign(nu, 0.0);
   d.afx = in_fx_.data(), d.afy = in_fy_.data(), d.amz = in_mz_.data();
-  d.uniform = n > 0 && std::all_of(p.radius.begin(), p.radius.end(),
-                                   [&](double r) { return r == p.radius[0]; });
+  d.uniform = n > 0 && one_radius_;
   if (d.uniform && n_species_ == 1) {
     d.R0 = p.radius[0], d.m0 = p.mass[0], d.inv_m0 = p.inv_mass[0], d.inv_I0 = p.inv_inertia[0];
     // R* and m* as the slots' (derive_pair_data), so both paths give the same bits

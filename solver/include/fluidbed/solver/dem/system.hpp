@@ -162,6 +162,7 @@ class DemSystem {
   bool dt_checked_ = false;
   double max_radius_ = 0;
   double stiffness_scale_ = 1;
+  bool one_radius_ = true;  ///< every particle has the same radius (the sweep's constants path)
 };
 
 }  // namespace fluidbed::dem
