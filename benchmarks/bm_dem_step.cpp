@@ -1,7 +1,9 @@
 // DEM step cost on the settled beds of the paper: ns per particle-step on 1 and 2 threads.
 //
 // The settled bed is packed once (pack_bed, seed 1, planar mode) and cached as a checkpoint in
-// FLUIDBED_DEM_CACHE (default: <build>/dem-cache/<scene>.ckpt); `fluidbed dem --preset <scene>
+// FLUIDBED_DEM_CACHE (default: <build>/dem-cache/<scene>.ckpt, with the packing options it was
+// packed with in <scene>.ckpt.packing: a bed packed otherwise is packed again with the scene's
+// [packing]); `fluidbed dem --preset <scene>
 // --out <dir>` writes the same file (bed.ckpt). The timed steps use the paper's contact
 // parameters; the time step is the paper's unless the settled bed's stiffest contact makes it
 // unstable (water-glass at 1e-5 s: stiffest contact omega*dt = 3.1 > 1.94, the bed explodes
@@ -9,7 +11,7 @@
 // highest frequency times dt), see DemSystem::ContactStats::bed_omega_dt.
 //
 // FLUIDBED_BENCH_PARTICLES packs a smaller bed in the same box (cached as <scene>-<N>.ckpt); the
-// full water-glass bed (15000) takes ~7 min to pack on one core. Below
+// full water-glass bed (15000) packs in about 50 s on one core (the scene's soft settling). Below
 // DemConfig::parallel_min_particles (4096) the step runs serially, so threads:2 equals threads:1.
 #include "fluidbed/solver/dem/packing.hpp"
 #include "fluidbed/solver/parallel.hpp"
@@ -18,6 +20,8 @@
 #include "fluidbed/solver/dem/system.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <fstream>
 #include <omp.h>
 
 #include <algorithm>
@@ -62,14 +66,19 @@ DemSystem& settled(const std::string& name) {
   bed = std::make_unique<DemSystem>(c);
   const int particles = bench_particles();
   const std::string path = cache_path(name, particles);
-  if (std::filesystem::exists(path)) {
+  PackingOptions o = scene.packing;
+  o.n_particles = particles > 0 ? particles : scene.n_particles;
+  // the cached bed is reused only if the scene packs it the same way (path.packing holds the
+  // options it was packed with)
+  const std::string how = describe(o), how_path = path + ".packing";
+  std::string cached_how;
+  if (std::ifstream in(how_path); in) std::getline(in, cached_how);
+  if (std::filesystem::exists(path) && cached_how == how) {
     bed->load_checkpoint(path);
   } else {
-    PackingOptions o;
-    o.n_particles = particles > 0 ? particles : scene.n_particles;
-    o.radius = 0.5 * scene.diameter;
     pack_bed(*bed, o);
     bed->save_checkpoint(path);
+    std::ofstream(how_path) << how << "\n";
   }
   const StabilityReport r = stability_report(*bed);
   const double allowed = c.dt_safety * verlet_stability_limit(r.measured_zeta);

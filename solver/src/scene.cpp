@@ -502,6 +502,20 @@ std::string Scene::to_toml() const {
   return out;
 }
 
+dem::PackingOptions packing_options(const Config& c) {
+  dem::PackingOptions pack;
+  pack.n_particles = c.particles.count;
+  pack.radius = 0.5 * c.material.d;
+  pack.seed = static_cast<std::uint64_t>(c.particles.seed);
+  pack.ke_ratio = c.packing.ke_ratio;
+  pack.max_time = c.packing.max_time;
+  pack.lattice_fill = c.packing.lattice_fill;
+  pack.random_speed = c.packing.random_speed;
+  pack.settle_stiffness = c.packing.settle_stiffness;
+  pack.damping_time = c.packing.damping_time;
+  return pack;
+}
+
 dem::DemScene dem_scene(const std::string& name_or_path) {
   const Scene s = Scene::named(name_or_path);
   const Config& c = s.config();
@@ -512,6 +526,7 @@ dem::DemScene dem_scene(const std::string& name_or_path) {
   d.n_particles = c.particles.count;
   d.diameter = c.material.d;
   d.eps0_paper = c.scene.eps0_quoted;
+  d.packing = packing_options(c);
   return d;
 }
 

@@ -104,9 +104,8 @@ int run_dem(const DemOptions& o) {
   if (o.dt) config.dt = *o.dt;
   config.allow_unstable_dt = o.allow_unstable_dt;
   DemSystem sys(config);  // validates every parameter (dt included) before anything runs
-  PackingOptions pack;
+  PackingOptions pack = scene.packing;
   pack.n_particles = o.particles.value_or(scene.n_particles);
-  pack.radius = 0.5 * scene.diameter;
   pack.seed = o.seed;
   nlohmann::json j;
   j["preset"] = scene.name;

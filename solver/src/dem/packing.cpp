@@ -21,6 +21,8 @@ namespace {
 constexpr double min_spacing_diameters = 1.05;
 /// 2^-53: maps 53 random bits to [0, 1).
 constexpr double unit_scale = 1.0 / 9007199254740992.0;
+/// Hertz contact time t_c ~ E^(-2/5) (Johnson, Contact Mechanics, Eq. 11.24).
+constexpr double hertz_time_modulus_exponent = 0.4;
 
 double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * unit_scale; }
 
@@ -95,7 +97,10 @@ double settling_time_step(const DemSystem& sys, const PackingOptions& o) {
   const double v_fall = std::sqrt(2.0 * c.gravity * y_top) + o.random_speed;
   if (!(v_fall > 0)) return c.dt;
   const double t_c = hertz_contact_time(0.5 * m, 0.5 * R, sys.pair_params(0, 0).E_star, v_fall);
-  return std::min(c.dt, t_c / o.steps_per_contact);
+  // the run's dt was chosen for the run's contacts; a contact time scales as E^(-2/5), so at
+  // softened contacts the same margin allows dt * scale^(-2/5) (exactly dt at scale 1)
+  const double dt_cap = c.dt * std::pow(sys.stiffness_scale(), -hertz_time_modulus_exponent);
+  return std::min(dt_cap, t_c / o.steps_per_contact);
 }
 
 namespace {
@@ -166,7 +171,8 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
   if (!quiet && tau > 0 && r.settle_time < o.max_time)
     quiet = run_until_quiet(sys, o, r, t0, 0.0, o.max_time, tau, "damped", last_progress);
   // 2. stiffen to the run's contacts in steps of stiffen_factor, damped, at the run's dt (the
-  //    bed is nearly at rest: no impacts to resolve)
+  //    bed is nearly at rest: no impacts to resolve; a dt scaled as the contact time,
+  //    dt_run * k^(-2/5), was tried on the paper's water bed at k = 0.01: it never came to rest)
   sys.set_dt(dt_run);
   for (double k = soft; quiet && k < 1.0;) {
     k = std::min(1.0, k * o.stiffen_factor);
@@ -186,6 +192,20 @@ PackingResult settle(DemSystem& sys, const PackingOptions& o) {
   r.surface_height = v.surface_height;
   r.eps0 = v.eps;
   return r;
+}
+
+std::string describe(const PackingOptions& o) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "n_particles=" << o.n_particles << " radius=" << o.radius << " species=" << o.species
+     << " seed=" << o.seed << " random_speed=" << o.random_speed
+     << " lattice_fill=" << o.lattice_fill << " ke_ratio=" << o.ke_ratio
+     << " check_interval=" << o.check_interval << " max_time=" << o.max_time
+     << " min_time=" << o.min_time << " dt_settle=" << o.dt_settle
+     << " steps_per_contact=" << o.steps_per_contact
+     << " settle_stiffness=" << o.settle_stiffness << " stiffen_factor=" << o.stiffen_factor
+     << " damping_time=" << o.damping_time;
+  return os.str();
 }
 
 PackingResult pack_bed(DemSystem& sys, const PackingOptions& o) {

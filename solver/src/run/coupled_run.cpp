@@ -158,16 +158,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   }
 
   dem_ = std::make_unique<dem::DemSystem>(cfg);
-  dem::PackingOptions pack;
-  pack.n_particles = scene_.config().particles.count;
-  pack.radius = R;
-  pack.seed = static_cast<std::uint64_t>(scene_.config().particles.seed);
-  pack.ke_ratio = scene_.config().packing.ke_ratio;
-  pack.max_time = scene_.config().packing.max_time;
-  pack.lattice_fill = scene_.config().packing.lattice_fill;
-  pack.random_speed = scene_.config().packing.random_speed;
-  pack.settle_stiffness = scene_.config().packing.settle_stiffness;
-  pack.damping_time = scene_.config().packing.damping_time;
+  dem::PackingOptions pack = scene::packing_options(scene_.config());
   const auto t_pack = Clock::now();
   nlohmann::json packed;
   if (!packed_from.empty()) {

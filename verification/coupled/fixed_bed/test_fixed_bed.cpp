@@ -33,6 +33,8 @@ TEST_CASE("fixed bed pressure drop matches the closure", "[coupled]") {
     s.set("particles.frozen=true");
     s.set("packing.lattice_fill=0.6");
     s.set("packing.random_speed=0.01");
+    s.set("packing.settle_stiffness=1");  // plain settling (the scene's soft one is for its
+    s.set("packing.damping_time=0");      // paper-scale bed)
     s.set("box.width=" + g17(W));
     s.set("box.height=" + g17(H));
     s.set("fluid.nx=1");

@@ -22,7 +22,9 @@ scene::Scene textbook(bool frozen) {
                          "material.mu=0.1", "particles.count=300", "particles.E=1e7",
                          "dem.E_wall=1e7", "dem.dt=1e-5", "box.width=0.01",
                          "box.height=0.06", "box.depth=1e-3", "box.periodic_x=true",
-                         "fluid.nx=1", "fluid.ny=40", "inlet.times=0", "inlet.velocities=0"})
+                         "fluid.nx=1", "fluid.ny=40", "inlet.times=0", "inlet.velocities=0",
+                         // plain settling (the scene's soft one is for its paper-scale bed)
+                         "packing.settle_stiffness=1", "packing.damping_time=0"})
     s.set(kv);
   s.set(std::string("particles.frozen=") + (frozen ? "true" : "false"));
   return s;

@@ -34,20 +34,27 @@ std::string str(double x) { return theory::format_number(x); }
 /// Numbers in files that a rescore or a resume reads again: exact, so they read back bitwise.
 std::string exact(double x) { return theory::format_exact(x); }
 
-// Quick water cases: E = 1e7 Pa and dt = 5e-6 s. With the paper's E = 1e8 Pa the settled
-// glass bed is unstable above dt ~ 3e-6 s (multi-contact vibration; the solver refuses it).
-// Contacts do not set the fluidized equilibrium (drag balances the buoyant weight), which is
-// what every water record scores; the paper itself used "lower than realistic contact
-// parameters" for this reason.
-extern const std::vector<std::string> soft_water{"particles.E=1e7", "dem.E_wall=1e7", "dem.dt=5e-6"};
-// Short fall, slow start: packing time grows with the fall height.
-extern const std::vector<std::string> short_fall{"packing.lattice_fill=0.5", "packing.random_speed=0.01"};
-
 std::vector<std::string> cat(std::initializer_list<std::vector<std::string>> parts) {
   std::vector<std::string> v;
   for (const auto& p : parts) v.insert(v.end(), p.begin(), p.end());
   return v;
 }
+
+// The plain settling at the run's own contacts (packing.hpp). The water-glass scene packs its
+// paper-scale bed by soft settling (1 % of the moduli); these reduced beds pack in seconds
+// without it, and keep the procedure their records were measured with.
+const std::vector<std::string> plain_settling{"packing.settle_stiffness=1", "packing.damping_time=0"};
+// Quick water cases: E = 1e7 Pa and dt = 5e-6 s. With the paper's E = 1e8 Pa the settled
+// glass bed is unstable above dt ~ 3e-6 s (multi-contact vibration; the solver refuses it).
+// Contacts do not set the fluidized equilibrium (drag balances the buoyant weight), which is
+// what every water record scores; the paper itself used "lower than realistic contact
+// parameters" for this reason.
+extern const std::vector<std::string> soft_water =
+    cat({{"particles.E=1e7", "dem.E_wall=1e7", "dem.dt=5e-6"}, plain_settling});
+// Short fall, slow start: packing time grows with the fall height.
+extern const std::vector<std::string> short_fall =
+    cat({{"packing.lattice_fill=0.5", "packing.random_speed=0.01"}, plain_settling});
+
 
 json make_record(const CaseSpec& spec, const std::string& scenario, const std::string& quantity,
                  const std::string& unit, const Score& s, std::optional<double> paper,

@@ -91,6 +91,10 @@ theory::Material material(const Config& c);
 /// [particles] with material.rho_p.
 dem::DemConfig dem_config(const Config& c);
 
+/// The packing of a scene: [packing] with particles.count, particles.seed and the radius
+/// material.d / 2. The one translation of those keys (runs, fluidbed dem, the benchmarks).
+dem::PackingOptions packing_options(const Config& c);
+
 struct Param {
   std::string key;   ///< "section.name"
   Type type;

@@ -3,6 +3,7 @@
 // string (the ParamSpec table, dem_param_specs()).
 #include "contact_geometry.hpp"
 #include "damping.hpp"
+#include "packing.hpp"
 
 #include <span>
 #include <string>
@@ -81,6 +82,7 @@ struct DemScene {
   int n_particles = 0;
   double diameter = 0;     ///< [m]
   double eps0_paper = 0;   ///< packed voidage quoted by the source (scene.eps0_quoted) [-]
+  PackingOptions packing;  ///< the scene's packing (scene::packing_options)
 };
 
 }  // namespace fluidbed::dem

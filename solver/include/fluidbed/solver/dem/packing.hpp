@@ -7,8 +7,11 @@
 // the bouncing; the bed is stiffened to the run's moduli, damped, at the run's dt; and it must
 // then be at rest undamped at the run's moduli. The defaults (1 and 0) are the plain settling
 // of the run's own contacts. The springs keep their tangential forces through each stiffening.
-// Not the default yet. The paper's water bed packed in 65 s instead of 340 s on one thread (eps0
-// 0.4332 against 0.4317; measured before the springs kept their forces). Over seeds 1-3 the
+// The shipped water-glass scene uses it (settle_stiffness 0.01, damping_time 5 ms; the fall's dt
+// is capped at the run's dt * settle_stiffness^(-2/5), as the contact time scales): its
+// 15000-particle bed packed in 47 s on one thread (plain: 340 s), eps0 0.4349 against the plain
+// settling's 0.4317. The verification suites' reduced beds keep the plain settling. Not the
+// default. At settle_stiffness 0.1 the paper's water bed packed in 63 s, eps0 0.4366. Over seeds 1-3 the
 // steady voidage errors of three quick-suite records were, soft against plain (percent):
 // glass-2d-4.0 -1.74 -1.82 -1.41 against -1.49 -1.20 -1.82, alumina-2d-5.0 -1.86 -1.53
 // -2.42 against -1.73 -1.62 -1.97, glass-column -0.69 -0.78 -0.65 against -0.66 -0.68 -0.75:
@@ -17,6 +20,7 @@
 // and 2: +1.7 %, -8.6 %), and alumina-2d-5.0 at seed 3 fails (tolerance 2 %). Those records
 // sit inside their own realisation scatter; their bands come first (issue 13).
 #include <functional>
+#include <string>
 #include <cstdint>
 
 namespace fluidbed::dem {
@@ -77,6 +81,10 @@ struct PackingResult {
   double surface_height = 0;     ///< [m]
   double eps0 = 0;               ///< [-]
 };
+
+/// One line of every option that shapes the packed bed (not the progress callback), exact to
+/// the last bit: two packings with equal lines give bitwise equal beds on the same code.
+std::string describe(const PackingOptions& options);
 
 /// Automatic settling time step (see PackingOptions::dt_settle) for the current particles.
 double settling_time_step(const DemSystem& system, const PackingOptions& options);
