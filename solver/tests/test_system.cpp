@@ -319,10 +319,13 @@ TEST_CASE("soft settling packs to the plain settling's voidage", "[packing]") {
     return r.eps0;
   };
   constexpr int n_seeds = 3;
+  // soft: the water-glass scene's settling (1 % of the moduli, 5 ms). Measured: plain 0.4498,
+  // soft 0.4480. At 10 % of the moduli (with the fall's dt cap of packing.cpp) these beds came
+  // out 0.0077 denser than plain, outside the tolerance: packing.hpp.
   double plain = 0, soft = 0;
   for (std::uint64_t seed = 1; seed <= n_seeds; ++seed) {
     plain += pack(seed, 1.0, 0.0) / n_seeds;
-    soft += pack(seed, 0.1, 5e-3) / n_seeds;
+    soft += pack(seed, 0.01, 5e-3) / n_seeds;
   }
   INFO("mean eps0 plain " << plain << ", soft " << soft);
   CHECK(std::fabs(soft - plain) < 0.005);

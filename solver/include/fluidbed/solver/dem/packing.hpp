@@ -11,7 +11,9 @@
 // is capped at the run's dt * settle_stiffness^(-2/5), as the contact time scales): its
 // 15000-particle bed packed in 47 s on one thread (plain: 340 s), eps0 0.4349 against the plain
 // settling's 0.4317. The verification suites' reduced beds keep the plain settling. Not the
-// default. At settle_stiffness 0.1 the paper's water bed packed in 63 s, eps0 0.4366. Over seeds 1-3 the
+// default. At settle_stiffness 0.1 the paper's water bed packed in 63 s, eps0 0.4366; with the
+// dt cap, the 300-particle beds of the soft-settling test came out 0.0077 denser than plain at
+// 0.1 (mean of seeds 1-3; 0.0019 at 0.01, the tolerance is 0.005). Over seeds 1-3 the
 // steady voidage errors of three quick-suite records were, soft against plain (percent):
 // glass-2d-4.0 -1.74 -1.82 -1.41 against -1.49 -1.20 -1.82, alumina-2d-5.0 -1.86 -1.53
 // -2.42 against -1.73 -1.62 -1.97, glass-column -0.69 -0.78 -0.65 against -0.66 -0.68 -0.75:
