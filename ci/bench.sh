@@ -8,7 +8,7 @@
 #
 # Bed size: the paper's beds (water-glass 15000, alumina-air 10000 particles) unless
 # FLUIDBED_BENCH_PARTICLES sets another count for every bed (--quick: 500). Packing is set-up,
-# not timed: about 65 s for the water bed on one core (packing.hpp's soft settling). Packed DEM
+# not timed: about 50 s for the water bed on one core (the water-glass scene's soft settling). Packed DEM
 # beds are cached in FLUIDBED_DEM_CACHE (default BUILD/dem-cache, one file per scene and size);
 # coupled beds are not. Measured totals of this script: see benchmarks/README.md.
 #

@@ -195,8 +195,10 @@ def section_scorecard(results):
         parts.append(no_data("fluidbed verify --suite quick --out DIR"))
         return "\n".join(parts)
     parts.append("<p>Velocities in mm/s (stored in m/s), numbers to 4 significant digits. "
-                 "Green: pass as expected; orange: an expected fail; red: a regression (an "
-                 "expected pass that fails); blue: an improvement (an expected fail that "
+                 "Green: pass as expected; orange: an expected fail, or a scatter-limited "
+                 "record (its seeds straddle the tolerance) that fails within its seeds' "
+                 "range; red: a regression (an expected pass that fails, a scatter-limited "
+                 "record off its range); blue: an improvement (an expected fail that "
                  "passes).</p>")
     rows, classes, attrs = [], [], []
     for r in records:

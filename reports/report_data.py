@@ -126,7 +126,7 @@ def load_results(directory):
 SCHEMA_VERSION = 1  # results.json "schema_version" this reader knows (absent: before it)
 _RECORD_TYPES = {"name": (str,), "measured": (int, float, type(None)),
                  "theory": (int, float, type(None)), "tolerance": (int, float, type(None)),
-                 "pass": (bool,), "expected": (str,)}
+                 "pass": (bool,), "expected": (str,), "expected_range": (list,)}
 
 
 def validate_results(results, path):
@@ -281,6 +281,17 @@ def outcome_label(record):
         return "regression", (f"{'pass' if passed else 'fail'} (the stored verdict "
                               f"{record.get('pass')!r} disagrees: recomputed from measured, "
                               "theory and tolerance)")
+    if record.get("expected") == "scatter":
+        # scatter-limited: its seeds straddle the tolerance; held to its expected_range
+        lo_hi, m = record.get("expected_range"), record.get("measured")
+        verdict = "pass" if passed else "fail"
+        if not (isinstance(lo_hi, list) and len(lo_hi) == 2 and _is_number(m)
+                and math.isfinite(m) and lo_hi[0] <= m <= lo_hi[1]):
+            return "regression", f"{verdict} (regression: off its scatter range {lo_hi})"
+        range_text = f"[{lo_hi[0]:.4g}, {lo_hi[1]:.4g}]"
+        if passed:
+            return "pass", f"pass (scatter-limited, within {range_text})"
+        return "expected-fail", f"fail (scatter-limited: within its seeds' range {range_text})"
     if passed and expected_pass:
         return "pass", "pass"
     if passed and not expected_pass:

@@ -419,9 +419,17 @@ def check_untrusted(work):
              error_kind="upper-bound", **{"pass": True}),
         dict(base, name="c/xfail", quantity="xfail", measured=3.0, theory=1.0, expected="fail",
              **{"pass": False}),
+        # scatter-limited (expected "scatter"): a fail within its range is expected, one off
+        # its range is a regression, a pass within it a pass
+        dict(base, name="c/sc-in", quantity="sc-in", measured=1.2, theory=1.0, expected="scatter",
+             expected_range=[0.9, 1.3], **{"pass": False}),
+        dict(base, name="c/sc-off", quantity="sc-off", measured=1.4, theory=1.0,
+             expected="scatter", expected_range=[0.9, 1.3], **{"pass": False}),
+        dict(base, name="c/sc-pass", quantity="sc-pass", measured=1.05, theory=1.0,
+             expected="scatter", expected_range=[0.9, 1.3], **{"pass": True}),
     ]
     with open(os.path.join(directory, "results.json"), "w", encoding="utf-8") as f:
-        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 5,
+        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 8,
                    "unexpected_outcomes": 0, "cases": records, "runs": {}}, f)
     proc = run_generator(directory)
     check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
@@ -432,13 +440,16 @@ def check_untrusted(work):
                 for r in parser.tables.get("scorecard", [])}
     for name, want in (("c/nan", "fail (the stored verdict True disagrees"),
                        ("c/beyond", "fail (the stored verdict True disagrees"),
-                       ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected)")):
+                       ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected)"),
+                       ("c/sc-in", "fail (scatter-limited: within"),
+                       ("c/sc-off", "fail (regression: off its scatter range"),
+                       ("c/sc-pass", "pass (scatter-limited, within")):
         check(verdicts.get(name, "").startswith(want),
               f"{name}: verdict {verdicts.get(name)!r}, expected to start {want!r}")
-    check("5 records: 2 pass as expected, 1 expected failures, 2 failures (regressions)" in page
+    check("8 records: 3 pass as expected, 2 expected failures, 3 failures (regressions)" in page
           and "2 stored verdict(s) disagree" in page,
-          "the header does not count the recomputed verdicts (2 pass, 1 expected failure, "
-          "2 failures, 2 disagreements)")
+          "the header does not count the recomputed verdicts (3 pass, 2 expected failures, "
+          "3 failures, 2 disagreements)")
     # Files that are not results: a binary file, a wrong type, a newer schema. Exit 2 with a
     # message naming the problem, never a traceback.
     for label, content, needle in (

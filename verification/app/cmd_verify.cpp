@@ -340,14 +340,14 @@ int run_suite(const VerifyOptions& o) {
   }
   for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
   write_theory(out, runs, o.closure);
-  // A regression (an expected pass that fails) is an error; an expected failure that now
-  // passes is an improvement, reported so that its expectation can be updated.
+  // A regression (an expected pass that fails, a scatter-limited record off its range) is an
+  // error; an expected failure that now passes is an improvement, reported so that its
+  // expectation can be updated.
   int mismatches = 0, improvements = 0, passed = 0;
   for (const auto& r : records) {
     const bool pass = r.at("pass").get<bool>();
-    const bool expected_pass = r.at("expected").get<std::string>() == "pass";
     passed += pass;
-    if (expected_pass && !pass) ++mismatches;
+    if (v::is_regression(r)) ++mismatches;
     if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -369,10 +369,14 @@ int run_suite(const VerifyOptions& o) {
   std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");
   for (const auto& r : records) {
     auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
+    const std::string expected = r.at("expected").get<std::string>();
+    const char* note = expected == "fail"      ? " (expected fail)"
+                       : expected != "scatter" ? ""
+                       : v::is_regression(r)   ? " (OFF its scatter range)"
+                                               : " (scatter-limited: within its range)";
     std::printf("%-52s %12.5g %12.5g %8.3g %8.3g %s%s\n", r.at("name").get<std::string>().c_str(),
                 num("measured"), num("theory"), num("error"), num("tolerance"),
-                r.at("pass").get<bool>() ? "pass" : "FAIL",
-                r.at("expected").get<std::string>() == "fail" ? " (expected fail)" : "");
+                r.at("pass").get<bool>() ? "pass" : "FAIL", note);
   }
   std::printf("[verify] %d of %zu records pass, %d regressions, %d expected failures now pass, "
               "%d cases failed to run; %.0f s wall; %s\n",

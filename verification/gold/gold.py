@@ -9,7 +9,8 @@ change: each record's measured value must lie within its band of the gold value,
 that appears or disappears fails too. Bands (band_of): a quarter of the record's tolerance,
 in the record's own terms (relative: 0.25 tol |theory|; absolute: 0.25 tol; upper-bound:
 0.25 |gold measured|; outcome: the outcome and the check's measured value within 0.25 tol
-|theory|); a null value must stay null. The runs are deterministic on one machine kind and
+|theory|; a scatter-limited record, expected "scatter": its expected_range, the realisations
+of its seeds, in place of a band); a null value must stay null. The runs are deterministic on one machine kind and
 compiler (no -march=native by default), so the band is room for a change that is meant to be
 harmless, not for noise. Re-blessing records the reason, the commit and the date.
 """
@@ -29,7 +30,8 @@ def _num(x):
 
 
 def band_of(record):
-    """(band, why) around the gold measured value of one record."""
+    """(band, why) around the gold measured value of one record (a scatter-limited record is
+    held to its range instead: range_of)."""
     kind, tol, theory, m = (record.get("error_kind", "relative"), record.get("tolerance"),
                             record.get("theory"), record.get("measured"))
     if kind in ("relative", "outcome") and _num(tol) and _num(theory):
@@ -39,6 +41,14 @@ def band_of(record):
     if kind == "upper-bound" and _num(m):
         return BAND_FRACTION * abs(m), f"{BAND_FRACTION} x |measured| (one-sided bound)"
     return 0.0, "exact (no tolerance to scale)"
+
+
+def range_of(record):
+    """[low, high] of a scatter-limited record (expected "scatter"), else None."""
+    lo_hi = record.get("expected_range")
+    if record.get("expected") != "scatter" or not isinstance(lo_hi, list) or len(lo_hi) != 2:
+        return None
+    return [float(lo_hi[0]), float(lo_hi[1])]
 
 
 def load_results(directory):
@@ -59,6 +69,9 @@ def bless(args):
                  "band": band, "band_reason": why, "pass": r.get("pass")}
         if r.get("error_kind") == "outcome":
             entry["outcome"] = (r.get("details") or {}).get("outcome")
+        if range_of(r) is not None:
+            entry["range"] = range_of(r)
+            entry["band_reason"] = "its expected_range (scatter-limited: the seeds' realisations)"
         records[r["name"]] = entry
     gold = {"schema_version": 1, "suite": res.get("suite"), "commit": res.get("commit"),
             "blessed": datetime.date.today().isoformat(), "reason": args.reason,
@@ -93,6 +106,10 @@ def compare(results, gold, subset=False):
                             f"{g['outcome']}")
         if (m is None) != (g["measured"] is None):
             problems.append(f"{name}: measured {m}, gold {g['measured']}")
+        elif m is not None and "range" in g:
+            if not g["range"][0] <= m <= g["range"][1]:
+                problems.append(f"{name}: measured {m!r} is off its scatter range {g['range']} "
+                                f"(gold {g['measured']!r})")
         elif m is not None and abs(m - g["measured"]) > g["band"]:
             problems.append(f"{name}: measured {m!r} is off the gold {g['measured']!r} +- "
                             f"{g['band']:.3g} ({g['band_reason']}) by {abs(m - g['measured']):.3g}")

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """gold.py's comparison on synthetic results whose drift is known exactly (reference: the band
-rule in gold.py: a quarter of the record's tolerance). Each case must give the stated number of
+rule in gold.py: a quarter of the record's tolerance, or a scatter-limited record's range). Each case must give the stated number of
 problems; the committed gold files must be readable and name a reason and a commit."""
 import copy
 import json
@@ -22,11 +22,15 @@ def main():
         record("b/abs", 0.5, 0.4, 0.2, "absolute"),  # band 0.05
         record("c/bound", -8.0, 0.0, 0.0, "upper-bound"),  # band 2
         record("d/none", None, 1.0, 0.1),          # must stay null
+        record("f/scatter", 0.04, 0.035, 0.1, expected="scatter",
+               expected_range=[0.03, 0.05]),      # held to its range, not a band
     ]}
     g = {"records": {}}
     for r in base["cases"]:
         band, why = gold.band_of(r)
         g["records"][r["name"]] = {"measured": r["measured"], "band": band, "band_reason": why}
+        if gold.range_of(r) is not None:
+            g["records"][r["name"]]["range"] = gold.range_of(r)
     failures = []
 
     def expect(label, results, n, subset=False):
@@ -39,7 +43,9 @@ def main():
     expect("identical", base, 0)
     for name, value, n in (("a/rel", 1.0099, 0), ("a/rel", 1.0101, 1), ("b/abs", 0.451, 0),
                            ("b/abs", 0.56, 1), ("c/bound", -6.5, 0), ("c/bound", -5.5, 1),
-                           ("d/none", 1.0, 1)):
+                           ("d/none", 1.0, 1), ("f/scatter", 0.031, 0),
+                           ("f/scatter", 0.0499, 0), ("f/scatter", 0.0501, 1),
+                           ("f/scatter", 0.029, 1)):
         moved = copy.deepcopy(base)
         next(r for r in moved["cases"] if r["name"] == name)["measured"] = value
         expect(f"{name} -> {value}", moved, n)

@@ -50,7 +50,18 @@ def main():
                 problems.append(f"{r.get('name')}: {k} = {v!r} is not a finite number")
         if r.get("expected") == "fail" and not r.get("expected_reason"):
             problems.append(f"{r['name']}: expected fail without a reason")
-        if r.get("pass") and r.get("expected") == "fail":
+        if r.get("expected") == "scatter":
+            lo_hi = r.get("expected_range")
+            m = r.get("measured")
+            if not r.get("expected_reason") or not isinstance(lo_hi, list) or len(lo_hi) != 2:
+                problems.append(f"{r['name']}: scatter-limited without a reason and a range")
+            elif not (isinstance(m, (int, float)) and lo_hi[0] <= m <= lo_hi[1]):
+                problems.append(f"{r['name']}: measured {m!r} is off its scatter range {lo_hi}"
+                                f" ({r.get('expected_reason')})")
+            else:
+                print(f"SCATTER-LIMITED: {r['name']}: measured {m} within {lo_hi}, "
+                      f"{'pass' if r.get('pass') else 'fail'} against its tolerance")
+        elif r.get("pass") and r.get("expected") == "fail":
             print(f"IMPROVED: {r['name']} passes but is declared expected fail"
                   f" (measured {r.get('measured')}, theory {r.get('theory')}); update its expectation")
         elif r.get("pass") != (r.get("expected") == "pass"):

@@ -16,6 +16,8 @@ namespace fluidbed::verification::detail {
 
 /// A number as the shortest text that reads back to it (theory::format_number).
 std::string str(double x);
+/// The plain settling at the run's contacts (the water-glass scene's own is soft settling).
+extern const std::vector<std::string> plain_settling;
 /// Quick water contacts: E = 1e7 Pa, dt = 5e-6 s (see suites.cpp).
 extern const std::vector<std::string> soft_water;
 /// Short fall, slow start of the packing.

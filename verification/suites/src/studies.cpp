@@ -188,9 +188,13 @@ const std::vector<std::string> small_water{"particles.count=300", "box.width=2e-
 const std::vector<std::string> small_air{"particles.count=300", "box.width=7e-4",
                                          "box.height=0.006", "fluid.nx=1", "fluid.ny=30",
                                          "box.periodic_x=true"};
-// Particles left where the lattice puts them (no settling): a dilute suspension at rest.
-const std::vector<std::string> spread{"packing.max_time=1e-6", "packing.lattice_fill=0.95",
-                                      "packing.random_speed=0", "packing.allow_unsettled=true"};
+// Particles left where the lattice puts them (no settling): a dilute suspension at rest. A
+// function: plain_settling lives in another translation unit (no static-initialisation order).
+std::vector<std::string> spread() {
+  return cat({{"packing.max_time=1e-6", "packing.lattice_fill=0.95", "packing.random_speed=0",
+               "packing.allow_unsettled=true"},
+              plain_settling});
+}
 
 const char* at_rest_reason =
     "1 % relative on the mean bed voidage against the packed eps0: below u_mf a bed must stay "
@@ -269,7 +273,7 @@ std::vector<CaseSpec> extreme_cases() {
                               Check::packed_at_rest, 0.01, 0.02, at_rest_reason), 0.8));
   // --- voidage edges
   v.push_back(extreme("dilute-suspension", "water-glass",
-                      cat({soft_water, spread,
+                      cat({soft_water, spread(),
                            {"particles.count=20", "box.width=2e-3", "box.height=0.03",
                             "fluid.nx=1", "fluid.ny=15", "box.periodic_x=true"}}),
                       "voidage -> 1: 20 glass spheres settling in water (eps > 0.99)",
@@ -311,7 +315,7 @@ std::vector<CaseSpec> extreme_cases() {
                       0.8), "coupling: unstable run"));
   // --- Reynolds number
   v.push_back(extreme("tiny-particles", "water-glass",
-                      cat({spread,
+                      cat({spread(),
                            {"material.d=1e-5", "particles.count=20", "box.width=1e-4",
                             "box.height=1.5e-3", "box.depth=1e-5", "fluid.nx=1",
                             "fluid.ny=15", "box.periodic_x=true", "particles.E=1e7",
@@ -349,7 +353,7 @@ std::vector<CaseSpec> extreme_cases() {
   }
   // --- density ratio
   v.push_back(extreme("near-neutral-buoyancy", "water-glass",
-                      cat({soft_water, spread,
+                      cat({soft_water, spread(),
                            {"material.rho_p=1010", "particles.count=20", "box.width=2e-3",
                             "box.height=0.03", "fluid.nx=1", "fluid.ny=15",
                             "box.periodic_x=true"}}),

@@ -43,7 +43,7 @@ std::vector<std::string> cat(std::initializer_list<std::vector<std::string>> par
 // The plain settling at the run's own contacts (packing.hpp). The water-glass scene packs its
 // paper-scale bed by soft settling (1 % of the moduli); these reduced beds pack in seconds
 // without it, and keep the procedure their records were measured with.
-const std::vector<std::string> plain_settling{"packing.settle_stiffness=1", "packing.damping_time=0"};
+extern const std::vector<std::string> plain_settling{"packing.settle_stiffness=1", "packing.damping_time=0"};
 // Quick water cases: E = 1e7 Pa and dt = 5e-6 s. With the paper's E = 1e8 Pa the settled
 // glass bed is unstable above dt ~ 3e-6 s (multi-contact vibration; the solver refuses it).
 // Contacts do not set the fluidized equilibrium (drag balances the buoyant weight), which is
@@ -245,6 +245,15 @@ CaseSpec alumina_curve_case() {
       "measure, about a quarter diameter over a bed 60 d high (+-0.0025 in eps), and "
       "d ln(dp)/d eps ~ -10 on the packed line; 1 % on the plateau: the fluidized bed "
       "carries its weight by drag; the side walls carry ~0.1 % (measured 0.05 %)";
+  c.expected = {
+      scatter_limited("levels-settled", {0.00219006, 0.0349396, 0.0276878},
+                      "A 0.06 s level of this 1200-particle walled bed does not settle to "
+                      "0.005 in every realisation; longer holds would, at the quick suite's "
+                      "cost."),
+      scatter_limited("u-mf-up", {0.00403911, 0.00428197, 0.00377449},
+                      "The rising branch's u_mf is where the packed line meets the plateau, "
+                      "and the packed line of the small bed moves with its packing (its slope "
+                      "scatters by 13 % over the same seeds).")};
   return c;
 }
 
@@ -402,6 +411,7 @@ std::vector<CaseSpec> paper_cases() {
   // these read the same within the tolerances (README: the fluidization curve).
   for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) {
     c.name += "-slow";
+    c.expected.clear();  // the quick curves' scatter ranges were measured at their own holds
     c.hold *= 2;
     c.hold_down *= 2;
     c.sample_interval *= 2;
@@ -1242,14 +1252,54 @@ void apply_expectations(const CaseSpec& spec, json& records) {
     r["expected"] = "pass";
     r["expected_reason"] = "";
     for (const auto& e : spec.expected)
-      if (e.quantity == r.at("quantity").get<std::string>()) {
-        r["expected"] = e.pass ? "pass" : "fail";
-        r["expected_reason"] = e.reason;
-      }
+      if (e.quantity == r.at("quantity").get<std::string>()) apply_expectation(e, r);
   }
 }
 
+void apply_expectation(const Expectation& e, json& r) {
+  r["expected"] = e.range ? "scatter" : e.pass ? "pass" : "fail";
+  r["expected_reason"] = e.reason;
+  if (e.range) r["expected_range"] = {e.range->first, e.range->second};
+}
+
+bool is_regression(const json& r) {
+  const std::string expected = r.at("expected").get<std::string>();
+  if (expected == "pass") return !r.at("pass").get<bool>();
+  if (expected != "scatter") return false;
+  const json& m = r.at("measured");
+  if (!m.is_number() || !std::isfinite(m.get<double>())) return true;
+  const double v = m.get<double>();
+  return !(v >= r.at("expected_range").at(0).get<double>() &&
+           v <= r.at("expected_range").at(1).get<double>());
+}
+
+Expectation scatter_limited(const std::string& quantity, std::initializer_list<double> seeds,
+                            const std::string& why) {
+  const auto [lo, hi] = std::minmax(seeds);
+  const double half_spread = 0.5 * (hi - lo);
+  std::string values;
+  for (double v : seeds) values += (values.empty() ? "" : ", ") + str(v);
+  Expectation e;
+  e.quantity = quantity;
+  e.range = std::pair{lo - half_spread, hi + half_spread};
+  e.reason = "scatter-limited: seeds 1-3 gave " + values + " (verification/gold/quick-seeds.json), " +
+             "a spread that straddles the tolerance; expected within [" + str(e.range->first) +
+             ", " + str(e.range->second) + "] (the seeds widened by half their spread), pass or " +
+             "fail. " + why;
+  return e;
+}
+
 namespace {
+
+/// The expectations of a fit group's records (those not listed: pass). The quick suite's
+/// paper-method intercept extrapolates four speeds that each scatter by 5-15 % between seeds.
+std::vector<Expectation> fit_expectations(const std::string& group) {
+  if (group != "rain-down") return {};
+  return {scatter_limited("u_D-intercept-paper-method", {0.0343464, 0.0362365, 0.0298035},
+                          "The extrapolation to u_mf of four rain-down speeds (2250 particles "
+                          "each) amplifies their seed scatter of 5-15 %; the tracked method's "
+                          "intercept is the bounded one.")};
+}
 
 /// The fit records of one rain-down fit group (aggregate_records).
 void rain_down_fit_records(const std::string& group, const std::vector<json>& cases,
@@ -1297,6 +1347,8 @@ void rain_down_fit_records(const std::string& group, const std::vector<json>& ca
     r["run"] = first_run;
     r["expected"] = "pass";
     r["expected_reason"] = "";
+    for (const Expectation& e : fit_expectations(group))
+      if (e.quantity == q) apply_expectation(e, r);
     out.push_back(r);
   };
   auto fit_records = [&](const std::string& method, const std::vector<double>& x,

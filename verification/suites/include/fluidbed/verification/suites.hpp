@@ -65,11 +65,21 @@ struct ExtremeInfo {
 };
 
 /// The outcome a record is expected to have; the quick suite's test checks it.
+/// "pass" or "fail", or "scatter": the record's realisations (runs that differ only in
+/// particles.seed, verification/gold/quick-seeds.json) straddle its tolerance, so its verdict
+/// is a draw; it is then expected to lie in `range` (the seeds' values widened by half their
+/// spread on each side), pass or fail, and a value outside the range is a regression.
 struct Expectation {
   std::string quantity;  ///< record quantity it applies to
   bool pass = true;
-  std::string reason;    ///< why a fail is expected (physics, resolution)
+  std::string reason;    ///< why a fail is expected, or why the record scatters (measured)
+  std::optional<std::pair<double, double>> range;  ///< "scatter": [low, high] of measured
 };
+
+/// The scatter expectation of a record measured at several seeds: the range [min - w/2,
+/// max + w/2], w = max - min, and a reason that lists the values.
+Expectation scatter_limited(const std::string& quantity, std::initializer_list<double> seeds,
+                            const std::string& why);
 
 struct CaseSpec {
   std::string name;
@@ -161,5 +171,11 @@ nlohmann::json trade_table(const std::vector<CaseSpec>& specs,
 
 /// Applies the suite's expectations to a record list: sets "expected" and "expected_reason".
 void apply_expectations(const CaseSpec& spec, nlohmann::json& records);
+/// One expectation on one record: "expected", "expected_reason" and, for "scatter",
+/// "expected_range".
+void apply_expectation(const Expectation& e, nlohmann::json& record);
+/// Whether a record's outcome contradicts its expectation: an expected pass that fails, or a
+/// scatter-limited record whose measured value is outside its expected_range (or not finite).
+bool is_regression(const nlohmann::json& record);
 
 }  // namespace fluidbed::verification
