@@ -37,6 +37,7 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: now
 tr.pass td.verdict { background: #c8e6c9; }
 tr.regression td.verdict { background: #ef9a9a; font-weight: bold; }
 tr.expected-fail td.verdict { background: #ffe0b2; }
+tr.info td.verdict { background: #e0e0e0; }
 tr.improvement td.verdict { background: #bbdefb; font-weight: bold; }
 tr.stable-accurate td.outcome { background: #c8e6c9; }
 tr.refused td.outcome { background: #bbdefb; }
@@ -115,7 +116,9 @@ def section_header(results, directory):
             ("records", f"{counts['total']} records: {counts['passed']} pass as expected, "
                         f"{counts['expected_failures']} expected failures, "
                         f"{counts['regressions']} failures (regressions), "
-                        f"{counts['improvements']} improvements; verdicts recomputed from "
+                        f"{counts['improvements']} improvements, "
+                        f"{counts['informational']} informational (not scored); verdicts "
+                        "recomputed from "
                         f"measured, theory and tolerance, {counts['disagreements']} stored "
                         "verdict(s) disagree")):
         parts.append(f"<tr><th>{esc(key)}</th><td>{esc(value)}</td></tr>")
@@ -198,7 +201,7 @@ def section_scorecard(results):
                  "Green: pass as expected; orange: an expected fail, or a scatter-limited "
                  "record (its seeds straddle the tolerance) that fails within its seeds' "
                  "range; red: a regression (an expected pass that fails, a scatter-limited "
-                 "record off its range); blue: an improvement (an expected fail that "
+                 "record off its range); grey: informational, measured and not scored; blue: an improvement (an expected fail that "
                  "passes).</p>")
     rows, classes, attrs = [], [], []
     for r in records:

@@ -281,6 +281,8 @@ def outcome_label(record):
         return "regression", (f"{'pass' if passed else 'fail'} (the stored verdict "
                               f"{record.get('pass')!r} disagrees: recomputed from measured, "
                               "theory and tolerance)")
+    if record.get("expected") == "info":
+        return "info", f"{'pass' if passed else 'fail'} (informational: not scored)"
     if record.get("expected") == "scatter":
         # scatter-limited: its seeds straddle the tolerance; held to its expected_range
         lo_hi, m = record.get("expected_range"), record.get("measured")
@@ -312,6 +314,7 @@ def record_counts(results):
         "expected_failures": labels.count("expected-fail"),
         "regressions": labels.count("regression"),
         "improvements": labels.count("improvement"),
+        "informational": labels.count("info"),
         "disagreements": sum(1 for r in records if stored_disagrees(r)
                              and not (r.get("quantity") == "run" and r.get("measured") is None)),
         "total": len(records),

@@ -299,6 +299,19 @@ def figure3(results, theory, path):
                     label="Foscolo-Gibilaro with Richardson-Zaki")
     else:
         notes.append("no theory/alumina-air.json, so no PBM curve")
+    for r in results.get("cases", []):
+        if r.get("quantity") != "u_mb-bracket":
+            continue
+        det = r.get("details") or {}
+        lo, hi = det.get("homogeneous_max"), det.get("bubbling_min")
+        if isinstance(lo, (int, float)) and isinstance(hi, (int, float)):
+            verdict = "pass" if rd.recomputed_pass(r) else "fail"
+            ax.axvspan(lo * MM, hi * MM, color="C1", alpha=0.12,
+                       label=f"transition bracket ({r['name']}: {verdict})")
+            notes.append(f"{r['name']}: the PBM's u_mb must lie between the fastest homogeneous "
+                         f"run ({lo * MM:.3g} mm/s) and the slowest bubbling one "
+                         f"({hi * MM:.3g} mm/s): {verdict}; a bubbling run's voidage is shown, "
+                         "not scored against the uniform eps_eq")
     ax.axvline(PAPER_AIR_U_MB * MM, color="C3", ls=":", lw=1)
     ax.plot([PAPER_AIR_U_MB * MM], [PAPER_AIR_EPS_MB], "*", color="C3", ms=11,
             label="paper, quoted: u_mb = 8.4 mm/s, \u03b5_mb = 0.543")
@@ -307,7 +320,7 @@ def figure3(results, theory, path):
     if records:
         for is_bubbling, marker, color, label in (
                 (False, "s", "k", "DEM-CFD, homogeneous"),
-                (True, "^", "C1", "DEM-CFD, bubbling (regime record = 1)")):
+                (True, "^", "C1", "DEM-CFD, bubbling (regime record = 1; voidage not scored)")):
             sel = [r for r in records if (r["case"] in bubbling) == is_bubbling]
             if not sel:
                 continue

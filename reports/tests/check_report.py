@@ -427,9 +427,12 @@ def check_untrusted(work):
              expected="scatter", expected_range=[0.9, 1.3], **{"pass": False}),
         dict(base, name="c/sc-pass", quantity="sc-pass", measured=1.05, theory=1.0,
              expected="scatter", expected_range=[0.9, 1.3], **{"pass": True}),
+        # informational (a bubbling bed's voidage against the uniform eps_eq): never counted
+        dict(base, name="c/info", quantity="info", measured=1.5, theory=1.0, expected="info",
+             **{"pass": False}),
     ]
     with open(os.path.join(directory, "results.json"), "w", encoding="utf-8") as f:
-        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 8,
+        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 9,
                    "unexpected_outcomes": 0, "cases": records, "runs": {}}, f)
     proc = run_generator(directory)
     check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
@@ -443,11 +446,12 @@ def check_untrusted(work):
                        ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected)"),
                        ("c/sc-in", "fail (scatter-limited: within"),
                        ("c/sc-off", "fail (regression: off its scatter range"),
-                       ("c/sc-pass", "pass (scatter-limited, within")):
+                       ("c/sc-pass", "pass (scatter-limited, within"),
+                       ("c/info", "fail (informational: not scored)")):
         check(verdicts.get(name, "").startswith(want),
               f"{name}: verdict {verdicts.get(name)!r}, expected to start {want!r}")
-    check("8 records: 3 pass as expected, 2 expected failures, 3 failures (regressions)" in page
-          and "2 stored verdict(s) disagree" in page,
+    check("9 records: 3 pass as expected, 2 expected failures, 3 failures (regressions)" in page
+          and "1 informational (not scored)" in page and "2 stored verdict(s) disagree" in page,
           "the header does not count the recomputed verdicts (3 pass, 2 expected failures, "
           "3 failures, 2 disagreements)")
     # Files that are not results: a binary file, a wrong type, a newer schema. Exit 2 with a

@@ -371,6 +371,7 @@ int run_suite(const VerifyOptions& o) {
     auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
     const std::string expected = r.at("expected").get<std::string>();
     const char* note = expected == "fail"      ? " (expected fail)"
+                       : expected == "info"    ? " (informational: not scored)"
                        : expected != "scatter" ? ""
                        : v::is_regression(r)   ? " (OFF its scatter range)"
                                                : " (scatter-limited: within its range)";

@@ -50,7 +50,10 @@ def main():
                 problems.append(f"{r.get('name')}: {k} = {v!r} is not a finite number")
         if r.get("expected") == "fail" and not r.get("expected_reason"):
             problems.append(f"{r['name']}: expected fail without a reason")
-        if r.get("expected") == "scatter":
+        if r.get("expected") == "info":
+            if not r.get("tolerance_reason", "").startswith("not scored"):
+                problems.append(f"{r['name']}: informational without saying why it is not scored")
+        elif r.get("expected") == "scatter":
             lo_hi = r.get("expected_range")
             m = r.get("measured")
             if not r.get("expected_reason") or not isinstance(lo_hi, list) or len(lo_hi) != 2:

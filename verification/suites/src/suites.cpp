@@ -896,21 +896,26 @@ json analyse_regime(const CaseSpec& spec, const Driven& d, const theory::Particl
       "in water is stable at every voidage)" + extra_reason,
       w, details));
   // Steady voidage over the snapshot window (Fig. 1 / Fig. 3); the PBM eps_eq assumes a uniform
-  // bed, so it is only scored where the PBM predicts homogeneous fluidization.
+  // bed, so it is only scored where the PBM predicts homogeneous fluidization. Above u_mb the
+  // PBM predicts the regime (scored above) and the transition velocity (the u_mb bracket of the
+  // case group, aggregate_records), not a voidage: the record is then kept, expected "info".
   const auto st = steady_stats(t, eb, es, H, spec.snapshot_from, spec.duration + 1e-9);
   const double th = bed.eps_eq(spec.U);
   std::optional<double> paper;
   if (spec.scene == "alumina-air" && std::abs(spec.U - 9.0e-3) < 1e-9) paper = 0.536;
   auto sc = score_relative(st.eps_mean, th, pbm_bubbling ? 0.05 : 0.02);
-  recs.push_back(make_record(
+  json steady = make_record(
       spec, "steady-expansion", "steady-voidage", "-", sc, paper,
-      std::string(pbm_bubbling ? "5 % relative: above u_mb the bed is not uniform and eps_eq "
-                                 "(a uniform-bed equilibrium) is only indicative"
+      std::string(pbm_bubbling ? "not scored (expected info): above u_mb the PBM's uniform bed "
+                                 "is unstable, so its eps_eq is no prediction of a bubbling "
+                                 "bed's mean voidage; shown against it at 5 % for reference"
                                : voidage_reason) + extra_reason,
       w,
       {{"U", spec.U}, {"window", {spec.snapshot_from, spec.duration}},
        {"eps_time_std", st.eps_time_std}, {"eps_space_std", st.eps_space_std},
-       {"H_drift", st.H_drift}, {"samples", st.n}}));
+       {"H_drift", st.H_drift}, {"samples", st.n}});
+  if (pbm_bubbling) steady["informational"] = true;
+  recs.push_back(steady);
   return recs;
 }
 
@@ -1251,6 +1256,12 @@ void apply_expectations(const CaseSpec& spec, json& records) {
     }
     r["expected"] = "pass";
     r["expected_reason"] = "";
+    if (r.value("informational", false)) {
+      r["expected"] = "info";
+      r["expected_reason"] = "measured and shown, not scored (tolerance_reason says why)";
+      r.erase("informational");
+      continue;
+    }
     for (const auto& e : spec.expected)
       if (e.quantity == r.at("quantity").get<std::string>()) apply_expectation(e, r);
   }
@@ -1299,6 +1310,64 @@ std::vector<Expectation> fit_expectations(const std::string& group) {
                           "The extrapolation to u_mf of four rain-down speeds (2250 particles "
                           "each) amplifies their seed scatter of 5-15 %; the tracked method's "
                           "intercept is the bounded one.")};
+}
+
+/// The transition velocity (Fig. 3): per group of regime cases (a case name less its "-<U>"
+/// suffix, as alumina-2d-5.0 and alumina-2d-12.0), the bracket between the fastest
+/// homogeneous and the slowest bubbling run must hold the PBM's u_mb. Scored as the bracket's
+/// midpoint against u_mb with half its width as the absolute tolerance: it passes exactly when
+/// u_mb lies inside. Only groups with runs on both sides (a trade study's knob runs excluded).
+void transition_records(const std::vector<json>& cases, std::vector<json>& out) {
+  struct Side {
+    double U = 0;
+    std::string name;
+  };
+  struct Group {
+    std::optional<Side> homogeneous, bubbling;  // fastest homogeneous, slowest bubbling
+    double u_mb = 0, wall = 0;
+    json run, runs = json::array();
+  };
+  std::vector<std::pair<std::string, Group>> groups;
+  for (const auto& c : cases) {
+    for (const auto& r : c.at("records")) {
+      if (r.at("quantity") != "regime-bubbling" || r.at("expected") == "info") continue;
+      const json& det = r.at("details");
+      if (!det.at("u_mb").is_number() || !r.at("measured").is_number()) continue;
+      const std::string name = c.at("case").get<std::string>();
+      const std::string group = name.substr(0, name.rfind('-'));
+      auto it = std::find_if(groups.begin(), groups.end(),
+                             [&](const auto& g) { return g.first == group; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {group, Group{}});
+      Group& g = it->second;
+      const double U = det.at("U").get<double>();
+      const bool bubbling = r.at("measured").get<double>() == 1.0;
+      if (bubbling && (!g.bubbling || U < g.bubbling->U)) g.bubbling = Side{U, name};
+      if (!bubbling && (!g.homogeneous || U > g.homogeneous->U)) g.homogeneous = Side{U, name};
+      g.u_mb = det.at("u_mb").get<double>();
+      g.wall += r.at("wall_s").is_number() ? r.at("wall_s").get<double>() : 0.0;
+      if (g.run.is_null()) g.run = c.at("run");
+      g.runs.push_back(name);
+    }
+  }
+  for (const auto& [group, g] : groups) {
+    if (!g.homogeneous || !g.bubbling) continue;
+    const double lo = g.homogeneous->U, hi = g.bubbling->U;
+    CaseSpec agg;
+    agg.name = group + "-transition";
+    json r = make_record(
+        agg, "regime", "u_mb-bracket", "m/s", score_absolute(0.5 * (lo + hi), g.u_mb, 0.5 * (hi - lo)),
+        std::optional<double>(8.4e-3),
+        "the PBM's u_mb must lie between the fastest homogeneous run (" + g.homogeneous->name +
+            ") and the slowest bubbling one (" + g.bubbling->name + "): measured is the "
+            "bracket's midpoint, the tolerance its half width" +
+            (hi > lo ? "" : "; a bubbling run at or below a homogeneous one fails"),
+        g.wall, {{"homogeneous_max", lo}, {"bubbling_min", hi}, {"runs", g.runs}});
+    if (!(hi > lo)) r["pass"] = false;
+    r["run"] = g.run;
+    r["expected"] = "pass";
+    r["expected_reason"] = "";
+    out.push_back(r);
+  }
 }
 
 /// The fit records of one rain-down fit group (aggregate_records).
@@ -1403,6 +1472,7 @@ std::vector<json> aggregate_records(const std::vector<json>& cases) {
     if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
   }
   for (const auto& group : groups) rain_down_fit_records(group, cases, out);
+  transition_records(cases, out);
   return out;
 }
 
