@@ -25,6 +25,9 @@ add_test(NAME "verify:extremes-reduced"
                  coupling-beyond-relaxation)
 set_tests_properties("verify:extremes-reduced" PROPERTIES TIMEOUT 600)
 
+# Every closure against its own PBM (verification/gold/closures.py) on synthetic runs.
+add_test(NAME "verify:closures-table"
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_closures.py)
 # The seed scatter of a suite's records (verification/gold/scatter.py) on synthetic runs.
 add_test(NAME "verify:seed-scatter"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_scatter.py)
