@@ -1268,6 +1268,13 @@ void apply_expectations(const CaseSpec& spec, json& records) {
 }
 
 void apply_expectation(const Expectation& e, json& r) {
+  if (e.range && r.contains("run") && r.at("run").contains("closure") &&
+      r.at("run").at("closure") != e.closure) {
+    // the range was measured on another closure's realisations
+    r["expected"] = "pass";
+    r["expected_reason"] = "scatter range measured on " + e.closure + " only";
+    return;
+  }
   r["expected"] = e.range ? "scatter" : e.pass ? "pass" : "fail";
   r["expected_reason"] = e.reason;
   if (e.range) r["expected_range"] = {e.range->first, e.range->second};
@@ -1292,6 +1299,7 @@ Expectation scatter_limited(const std::string& quantity, std::initializer_list<d
   for (double v : seeds) values += (values.empty() ? "" : ", ") + str(v);
   Expectation e;
   e.quantity = quantity;
+  e.closure = "difelice";  // the scenes' fluid.closure, which quick-seeds.json ran
   e.range = std::pair{lo - half_spread, hi + half_spread};
   e.reason = "scatter-limited: seeds 1-3 gave " + values + " (verification/gold/quick-seeds.json), " +
              "a spread that straddles the tolerance; expected within [" + str(e.range->first) +

@@ -74,6 +74,7 @@ struct Expectation {
   bool pass = true;
   std::string reason;    ///< why a fail is expected, or why the record scatters (measured)
   std::optional<std::pair<double, double>> range;  ///< "scatter": [low, high] of measured
+  std::string closure;  ///< "scatter": the closure the seeds ran on; other closures: "pass"
 };
 
 /// The scatter expectation of a record measured at several seeds: the range [min - w/2,
