@@ -11,7 +11,8 @@
 // (RunSummary::fluid_seconds, the same clock as summary.json's fluid_share).
 //
 // The paper's water-glass bed (15000 particles, 36 x 100 cells) packs in about 30 s on two
-// threads (the scene's soft settling; it took ~10 min before). Set FLUIDBED_BENCH_PARTICLES to pack a smaller bed in the same box and grid.
+// threads (the scene's soft settling; it took ~10 min before). Set FLUIDBED_BENCH_PARTICLES
+// to pack a smaller bed in the same box and grid.
 #include "fluidbed/solver/coupled_run.hpp"
 
 #include <benchmark/benchmark.h>

@@ -54,9 +54,9 @@ def main():
             if not r.get("tolerance_reason", "").startswith("not scored"):
                 problems.append(f"{r['name']}: informational without saying why it is not scored")
         elif r.get("expected") == "scatter":
-            lo_hi = r.get("expected_range")
+            lo_hi = gold.range_of(r)
             m = r.get("measured")
-            if not r.get("expected_reason") or not isinstance(lo_hi, list) or len(lo_hi) != 2:
+            if not r.get("expected_reason") or lo_hi is None:
                 problems.append(f"{r['name']}: scatter-limited without a reason and a range")
             elif not (isinstance(m, (int, float)) and lo_hi[0] <= m <= lo_hi[1]):
                 problems.append(f"{r['name']}: measured {m!r} is off its scatter range {lo_hi}"

@@ -914,7 +914,10 @@ json analyse_regime(const CaseSpec& spec, const Driven& d, const theory::Particl
       {{"U", spec.U}, {"window", {spec.snapshot_from, spec.duration}},
        {"eps_time_std", st.eps_time_std}, {"eps_space_std", st.eps_space_std},
        {"H_drift", st.H_drift}, {"samples", st.n}});
-  if (pbm_bubbling) steady["informational"] = true;
+  if (pbm_bubbling) {
+    steady["expected"] = "info";
+    steady["expected_reason"] = "measured and shown, not scored (tolerance_reason says why)";
+  }
   recs.push_back(steady);
   return recs;
 }
@@ -1254,14 +1257,9 @@ void apply_expectations(const CaseSpec& spec, json& records) {
                              spec.trade->value + "): informational";
       continue;
     }
+    if (r.contains("expected")) continue;  // set by the analysis, which knew (analyse_regime)
     r["expected"] = "pass";
     r["expected_reason"] = "";
-    if (r.value("informational", false)) {
-      r["expected"] = "info";
-      r["expected_reason"] = "measured and shown, not scored (tolerance_reason says why)";
-      r.erase("informational");
-      continue;
-    }
     for (const auto& e : spec.expected)
       if (e.quantity == r.at("quantity").get<std::string>()) apply_expectation(e, r);
   }
@@ -1326,6 +1324,7 @@ std::vector<Expectation> fit_expectations(const std::string& group) {
 /// midpoint against u_mb with half its width as the absolute tolerance: it passes exactly when
 /// u_mb lies inside. Only groups with runs on both sides (a trade study's knob runs excluded).
 void transition_records(const std::vector<json>& cases, std::vector<json>& out) {
+  constexpr double paper_alumina_u_mb = 8.4e-3;  // [m/s] the paper's Fig. 3 (spec README)
   struct Side {
     double U = 0;
     std::string name;
@@ -1362,9 +1361,13 @@ void transition_records(const std::vector<json>& cases, std::vector<json>& out) 
     const double lo = g.homogeneous->U, hi = g.bubbling->U;
     CaseSpec agg;
     agg.name = group + "-transition";
+    // the paper's u_mb (Fig. 3) for its alumina only
+    const std::optional<double> paper =
+        g.run.value("scene", "") == "alumina-air" ? std::optional<double>(paper_alumina_u_mb)
+                                                  : std::nullopt;
     json r = make_record(
         agg, "regime", "u_mb-bracket", "m/s", score_absolute(0.5 * (lo + hi), g.u_mb, 0.5 * (hi - lo)),
-        std::optional<double>(8.4e-3),
+        paper,
         "the PBM's u_mb must lie between the fastest homogeneous run (" + g.homogeneous->name +
             ") and the slowest bubbling one (" + g.bubbling->name + "): measured is the "
             "bracket's midpoint, the tolerance its half width" +
