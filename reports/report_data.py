@@ -299,7 +299,11 @@ def outcome_label(record):
     if passed and not expected_pass:
         return "improvement", "pass (improvement: expected to fail)"
     if not passed and not expected_pass:
-        return "expected-fail", "fail (expected)"
+        lo_hi, m = record.get("expected_range"), record.get("measured")
+        if not (isinstance(lo_hi, list) and len(lo_hi) == 2 and _is_number(m)
+                and math.isfinite(m) and lo_hi[0] <= m <= lo_hi[1]):
+            return "regression", f"fail (regression: off its expected-fail range {lo_hi})"
+        return "expected-fail", f"fail (expected, within [{lo_hi[0]:.4g}, {lo_hi[1]:.4g}])"
     return "regression", "fail (regression)"
 
 

@@ -417,8 +417,11 @@ def check_untrusted(work):
         dict(base, name="c/good", quantity="good", measured=1.05, theory=1.0, **{"pass": True}),
         dict(base, name="c/bound", quantity="bound", measured=-3.0, theory=0.0, tolerance=0.0,
              error_kind="upper-bound", **{"pass": True}),
+        # a bounded expected failure: within its range expected, off it a regression
         dict(base, name="c/xfail", quantity="xfail", measured=3.0, theory=1.0, expected="fail",
-             **{"pass": False}),
+             expected_range=[2.5, 3.5], **{"pass": False}),
+        dict(base, name="c/xfail-off", quantity="xfail-off", measured=5.0, theory=1.0,
+             expected="fail", expected_range=[2.5, 3.5], **{"pass": False}),
         # scatter-limited (expected "scatter"): a fail within its range is expected, one off
         # its range is a regression, a pass within it a pass
         dict(base, name="c/sc-in", quantity="sc-in", measured=1.2, theory=1.0, expected="scatter",
@@ -432,7 +435,7 @@ def check_untrusted(work):
              **{"pass": False}),
     ]
     with open(os.path.join(directory, "results.json"), "w", encoding="utf-8") as f:
-        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 9,
+        json.dump({"schema_version": 1, "suite": "quick", "passed": 5, "records": 10,
                    "unexpected_outcomes": 0, "cases": records, "runs": {}}, f)
     proc = run_generator(directory)
     check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
@@ -443,17 +446,18 @@ def check_untrusted(work):
                 for r in parser.tables.get("scorecard", [])}
     for name, want in (("c/nan", "fail (the stored verdict True disagrees"),
                        ("c/beyond", "fail (the stored verdict True disagrees"),
-                       ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected)"),
+                       ("c/good", "pass"), ("c/bound", "pass"), ("c/xfail", "fail (expected, within"),
+                       ("c/xfail-off", "fail (regression: off its expected-fail range"),
                        ("c/sc-in", "fail (scatter-limited: within"),
                        ("c/sc-off", "fail (regression: off its scatter range"),
                        ("c/sc-pass", "pass (scatter-limited, within"),
                        ("c/info", "fail (informational: not scored)")):
         check(verdicts.get(name, "").startswith(want),
               f"{name}: verdict {verdicts.get(name)!r}, expected to start {want!r}")
-    check("9 records: 3 pass as expected, 2 expected failures, 3 failures (regressions)" in page
+    check("10 records: 3 pass as expected, 2 expected failures, 4 failures (regressions)" in page
           and "1 informational (not scored)" in page and "2 stored verdict(s) disagree" in page,
           "the header does not count the recomputed verdicts (3 pass, 2 expected failures, "
-          "3 failures, 2 disagreements)")
+          "4 failures, 2 disagreements)")
     # Files that are not results: a binary file, a wrong type, a newer schema. Exit 2 with a
     # message naming the problem, never a traceback.
     for label, content, needle in (

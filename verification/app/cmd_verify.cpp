@@ -340,9 +340,9 @@ int run_suite(const VerifyOptions& o) {
   }
   for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
   write_theory(out, runs, o.closure);
-  // A regression (an expected pass that fails, a scatter-limited record off its range) is an
-  // error; an expected failure that now passes is an improvement, reported so that its
-  // expectation can be updated.
+  // A regression (an expected pass that fails, a scatter-limited record or an expected failure
+  // off its range) is an error; an expected failure that now passes is an improvement,
+  // reported so that its expectation can be updated.
   int mismatches = 0, improvements = 0, passed = 0;
   for (const auto& r : records) {
     const bool pass = r.at("pass").get<bool>();
@@ -370,11 +370,12 @@ int run_suite(const VerifyOptions& o) {
   for (const auto& r : records) {
     auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
     const std::string expected = r.at("expected").get<std::string>();
-    const char* note = expected == "fail"      ? " (expected fail)"
-                       : expected == "info"    ? " (informational: not scored)"
-                       : expected != "scatter" ? ""
-                       : v::is_regression(r)   ? " (OFF its scatter range)"
-                                               : " (scatter-limited: within its range)";
+    const char* note = expected == "info"                       ? " (informational: not scored)"
+                       : expected == "fail" && v::is_regression(r) ? " (OFF its expected-fail range)"
+                       : expected == "fail"                        ? " (expected fail, within its range)"
+                       : expected != "scatter"                     ? ""
+                       : v::is_regression(r)                       ? " (OFF its scatter range)"
+                                                  : " (scatter-limited: within its range)";
     std::printf("%-52s %12.5g %12.5g %8.3g %8.3g %s%s\n", r.at("name").get<std::string>().c_str(),
                 num("measured"), num("theory"), num("error"), num("tolerance"),
                 r.at("pass").get<bool>() ? "pass" : "FAIL", note);

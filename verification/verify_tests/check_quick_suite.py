@@ -3,7 +3,7 @@
 
 Fails when the harness breaks (the command crashes, a case fails to run, a key is missing, a
 scenario is absent), when a record's pass flag differs from the outcome the suite declares
-for it (`expected`: pass, or fail with a reason), or when a measured value drifts off its band
+for it (`expected`: pass, scatter within its range, or fail within its range with a reason), or when a measured value drifts off its band
 of the gold record (verification/gold/quick.json, gold.py; re-bless with a reason when a change
 is intended). Usage: check_quick_suite.py FLUIDBED DIR
 """
@@ -48,8 +48,13 @@ def main():
             v = r.get(k)
             if not isinstance(v, (int, float)) or not math.isfinite(v):
                 problems.append(f"{r.get('name')}: {k} = {v!r} is not a finite number")
-        if r.get("expected") == "fail" and not r.get("expected_reason"):
-            problems.append(f"{r['name']}: expected fail without a reason")
+        if r.get("expected") == "fail":
+            lo_hi, m = r.get("expected_range"), r.get("measured")
+            if not r.get("expected_reason") or not (isinstance(lo_hi, list) and len(lo_hi) == 2):
+                problems.append(f"{r['name']}: expected fail without a reason and a range")
+            elif not r.get("pass") and not (isinstance(m, (int, float)) and lo_hi[0] <= m <= lo_hi[1]):
+                problems.append(f"{r['name']}: measured {m!r} is off its expected-fail range {lo_hi}"
+                                f" ({r.get('expected_reason')})")
         if r.get("expected") == "info":
             if not r.get("tolerance_reason", "").startswith("not scored"):
                 problems.append(f"{r['name']}: informational without saying why it is not scored")
@@ -64,6 +69,9 @@ def main():
             else:
                 print(f"SCATTER-LIMITED: {r['name']}: measured {m} within {lo_hi}, "
                       f"{'pass' if r.get('pass') else 'fail'} against its tolerance")
+        elif r.get("expected") == "fail" and not r.get("pass"):
+            print(f"EXPECTED FAIL: {r['name']}: measured {r.get('measured')} within "
+                  f"{r.get('expected_range')}")
         elif r.get("pass") and r.get("expected") == "fail":
             print(f"IMPROVED: {r['name']} passes but is declared expected fail"
                   f" (measured {r.get('measured')}, theory {r.get('theory')}); update its expectation")

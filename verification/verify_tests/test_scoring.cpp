@@ -135,6 +135,46 @@ TEST_CASE("a rising bubble is classified bubbling and a uniform noisy field homo
   CHECK(a.bubbles[0].y == Approx(4.0 * 2.5e-4));
 }
 
+TEST_CASE("a uniform dilute bed of few particles per cell is not bubbling: the noise floor",
+          "[scoring]") {
+  // The 2D glass bed at 4 mm/s (glass-2d-4.0: 6 x 40 cells of 0.6 mm, 4-5 particles per cell)
+  // measured eps 0.71 +- 0.085 across its cells under the Ergun closure, 0.74 +- 0.071 under
+  // Beetstra's, 50 snapshots. Uncorrelated Gaussian noise of that size has no bubbles; with
+  // the threshold min(eps_mean + 0.15, 0.8) alone it read bubbling in 20 of 20 realisations
+  // (2 rising tracks or more; measured when the noise floor was added). With the floor: none.
+  struct State {
+    double eps, sd;
+  };
+  for (const State st : {State{0.71, 0.085}, State{0.74, 0.071}}) {
+    int bubbling = 0;
+    for (int seed = 1; seed <= 20; ++seed) {
+      std::mt19937_64 rng(seed);
+      std::vector<VoidageField> snaps;
+      for (int s = 0; s < 50; ++s) snaps.push_back(noisy_bed(6, 40, 30, st.eps, st.sd, rng, 0.02 * s));
+      bubbling += classify_regime(snaps).bubbling;
+      BubbleOptions no_floor;
+      no_floor.noise_sigmas = 0;
+      if (seed == 1) CHECK(classify_regime(snaps, no_floor).bubbling);  // the old reading
+    }
+    CHECK(bubbling == 0);
+  }
+  // The floor leaves a real void visible: 2 x 2 bubbles of empty cells rising one cell per
+  // snapshot through the same dilute noise is found and tracked.
+  std::mt19937_64 rng(7);
+  std::vector<VoidageField> snaps;
+  for (int s = 0; s < 12; ++s) {
+    auto f = noisy_bed(6, 40, 30, 0.71, 0.085, rng, 0.02 * s);
+    for (int k : {0, 1})
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          const int j = 3 + s + dj + 10 * k, i = 1 + 3 * k + di;
+          if (j < 27) f.eps[std::size_t(j * 6 + i)] = 1.0;
+        }
+    snaps.push_back(f);
+  }
+  CHECK(classify_regime(snaps).bubbling);
+}
+
 TEST_CASE("rain_down_interface recovers the interface speed and the u_D intercept", "[scoring]") {
   // Plugs of 3 mm eroded from below at s(U) = 34.6 mm/s - 0.8 (U - u_mf), with edge noise.
   std::mt19937_64 rng(11);

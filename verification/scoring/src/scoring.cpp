@@ -167,7 +167,21 @@ FieldAnalysis find_bubbles(const VoidageField& f, const BubbleOptions& o) {
   }
   a.eps_mean = sum / nb;
   a.eps_std = std::sqrt(std::max(0.0, sum2 / nb - a.eps_mean * a.eps_mean));
-  const double threshold = std::min(a.eps_mean + o.above_mean, o.absolute);
+  // The noise floor: median and scaled median absolute deviation of the bed cells
+  // (1.4826 MAD = sigma for Gaussian noise).
+  std::vector<double> cells(f.eps.begin(), f.eps.begin() + nb);
+  const auto median_of = [](std::vector<double>& v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  const double median = median_of(cells);
+  for (double& e : cells) e = std::abs(e - median);
+  constexpr double mad_to_sigma = 1.4826;
+  const double sigma = mad_to_sigma * median_of(cells);
+  a.threshold = std::max(std::min(a.eps_mean + o.above_mean, o.absolute),
+                         median + o.noise_sigmas * sigma);
+  const double threshold = a.threshold;
   std::vector<int> label(idx(nb), -1);
   std::vector<int> stack;
   int next = 0;

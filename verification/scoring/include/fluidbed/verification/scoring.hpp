@@ -96,7 +96,17 @@ struct VoidageField {
 
 struct BubbleOptions {
   double above_mean = 0.15;   ///< a cell is void if eps > eps_mean(bed) + above_mean ...
-  double absolute = 0.8;      ///< ... or eps > absolute
+  double absolute = 0.8;      ///< ... or eps > absolute,
+  /// ... and eps > median + noise_sigmas x sigma, sigma = 1.4826 x the median absolute
+  /// deviation of the bed cells: a void stands out of the cell-to-cell noise of a uniform bed
+  /// of few particles per cell (robust: the bubbles' own cells do not widen it). Without it a
+  /// uniform field at eps 0.71 +- 0.085 (a 2D glass bed at 4 mm/s, 4-5 particles per cell)
+  /// reads "bubbling" in 20 of 20 realisations (test_scoring.cpp). 2 sigma is about where
+  /// eps_mean + above_mean sits in the dense beds the offset was set for (alumina at 0.58 +-
+  /// 0.076: the floor leaves its bubbles found), and it clears the glass beds at 0.70-0.74 of
+  /// the Ergun, Gidaspow, Rong and Beetstra closures (3 sigma also loses half the alumina
+  /// tracks).
+  double noise_sigmas = 2.0;
   int min_cells = 2;          ///< a bubble has at least this many connected cells
   /// Rows counted as inside the bed: below `bed_top_fraction` of the bed-height row (the
   /// surface region, where the voidage rises to 1 anyway, is excluded).
@@ -124,6 +134,7 @@ struct Bubble {
 struct FieldAnalysis {
   std::vector<Bubble> bubbles;
   double eps_mean = 0, eps_std = 0;  ///< over the bed cells [-]
+  double threshold = 1;              ///< a void cell's voidage exceeds this [-]
   int bed_rows = 0;
 };
 FieldAnalysis find_bubbles(const VoidageField& field, const BubbleOptions& options = {});

@@ -12,6 +12,10 @@
 #include <utility>
 #include <vector>
 
+namespace fluidbed::theory {
+class ParticleBed;
+}
+
 namespace fluidbed::verification {
 
 /// The scenario of a case. Each has one row in the scenario registry (suites.cpp,
@@ -65,22 +69,29 @@ struct ExtremeInfo {
 };
 
 /// The outcome a record is expected to have; the quick suite's test checks it.
-/// "pass" or "fail", or "scatter": the record's realisations (runs that differ only in
-/// particles.seed, verification/gold/quick-seeds.json) straddle its tolerance, so its verdict
-/// is a draw; it is then expected to lie in `range` (the seeds' values widened by half their
-/// spread on each side), pass or fail, and a value outside the range is a regression.
+/// "pass"; "scatter": the record's realisations (runs that differ only in particles.seed,
+/// verification/gold/quick-seeds.json) straddle its tolerance, so its verdict is a draw; it is
+/// then expected to lie in `range` (the seeds' values widened by half their spread on each
+/// side), pass or fail; or "fail": a bounded expected failure, its measured value expected in
+/// `range` and its cause (tested by a named run or test) in `reason`. Off the range either is a
+/// regression; an expected failure that passes is an improvement.
 struct Expectation {
   std::string quantity;  ///< record quantity it applies to
-  bool pass = true;
-  std::string reason;    ///< why a fail is expected, or why the record scatters (measured)
-  std::optional<std::pair<double, double>> range;  ///< "scatter": [low, high] of measured
-  std::string closure;  ///< "scatter": the closure the seeds ran on; other closures: "pass"
+  bool pass = true;      ///< false: an expected failure (always with a range)
+  std::string reason;    ///< why a fail is expected (its tested cause), or why it scatters
+  std::optional<std::pair<double, double>> range;  ///< [low, high] of measured
+  std::string closure;   ///< the closure whose runs it applies to; empty: every closure
 };
 
 /// The scatter expectation of a record measured at several seeds: the range [min - w/2,
 /// max + w/2], w = max - min, and a reason that lists the values.
 Expectation scatter_limited(const std::string& quantity, std::initializer_list<double> seeds,
                             const std::string& why);
+
+/// A bounded expected failure of the record `quantity` on runs of `closure`: measured
+/// expected in [low, high]; `cause` names the run or test that shows why.
+Expectation bounded_failure(const std::string& quantity, const std::string& closure,
+                            double low, double high, const std::string& cause);
 
 struct CaseSpec {
   std::string name;
@@ -105,6 +116,11 @@ struct CaseSpec {
   double U = 0;                    ///< inlet velocity [m/s]
   double snapshot_from = 0;        ///< snapshots (and the steady window) from this time [s]
   double snapshot_interval = 2e-3; ///< [s]
+  /// Column and regime: the windows start no earlier than `fill_margin` times the time the
+  /// PBM of the run's closure gives the bed to fill its new state (fill_time, Eq. 7); the
+  /// times above are the shortest, a closure that expands further gets longer ones
+  /// (timed_to_bed). 0: the times as written.
+  double fill_margin = 1.25;
   // rain-down
   double U_pack = 0;               ///< velocity packing the bed against the top grid [m/s]
   double t_drop = 0;               ///< time of the drop [s]
@@ -155,6 +171,20 @@ struct CaseInterrupted : std::runtime_error {
 /// wall_s, ...}, "records": [...], "extra": {...}}. With checkpoints, resumes from dir/checkpoint.
 nlohmann::json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& options);
 
+/// Time for a bed of height H0 at voidage eps_a, carried at u_a, to fill its new state eps_b
+/// after a step to u_b: the surface moves at u_b - u_a (Eq. 7) until the new state reaches it,
+/// over dH = H0 ((1 - eps_a)/(1 - eps_b) - 1) (the particle volume is conserved) [s].
+double fill_time(double H0, double eps_a, double eps_b, double u_a, double u_b);
+
+/// The case's schedule timed to its bed: a column's step and end, a regime's snapshot window,
+/// moved later where the PBM of the run's closure (bed, built on the measured eps0) needs
+/// longer to fill the state a window scores: each window starts at least
+/// spec.fill_margin x fill_time after the change of inlet it follows (the first from the
+/// packed bed: H0, eps_start, u_mf). The windows keep their lengths; times are never shortened.
+/// Other kinds, and fill_margin = 0, are returned unchanged.
+CaseSpec timed_to_bed(const CaseSpec& spec, const theory::ParticleBed& bed, double H0,
+                      double eps_start);
+
 /// Records computed across cases (the rain-down fit of speed vs excess velocity).
 std::vector<nlohmann::json> aggregate_records(const std::vector<nlohmann::json>& cases);
 
@@ -172,11 +202,13 @@ nlohmann::json trade_table(const std::vector<CaseSpec>& specs,
 
 /// Applies the suite's expectations to a record list: sets "expected" and "expected_reason".
 void apply_expectations(const CaseSpec& spec, nlohmann::json& records);
-/// One expectation on one record: "expected", "expected_reason" and, for "scatter",
-/// "expected_range".
-void apply_expectation(const Expectation& e, nlohmann::json& record);
+/// One expectation on one record, where it applies (its closure is the record's run's, or
+/// empty): "expected", "expected_reason" and, for "scatter" and "fail", "expected_range".
+/// Returns whether it applied; an expected fail without a range is a std::logic_error.
+bool apply_expectation(const Expectation& e, nlohmann::json& record);
 /// Whether a record's outcome contradicts its expectation: an expected pass that fails, or a
-/// scatter-limited record whose measured value is outside its expected_range (or not finite).
+/// scatter-limited record or an expected failure whose measured value is outside its
+/// expected_range (or not finite).
 bool is_regression(const nlohmann::json& record);
 
 }  // namespace fluidbed::verification
