@@ -395,7 +395,7 @@ Subcommand verify_command() {
   return {"verify", "Verification suites scored against the PBM (quick: CI scale; paper: Tables 1-2)",
           [](CLI::App& sub) -> std::function<int()> {
             auto o = std::make_shared<VerifyOptions>();
-            sub.add_option("--suite", o->suite, "quick (CI scale, ~2-4 min on 2 cores), paper (Tables 1-2, a campaign), trade (speed-accuracy study), extremes (stability matrix), rain-down-study (the rain-down intercept against width, cells and voidage method)")
+            sub.add_option("--suite", o->suite, "quick (CI scale, ~5 min on 2 cores), paper (Tables 1-2, a campaign), trade (speed-accuracy study), extremes (stability matrix), rain-down-study (the rain-down intercept against width, cells and voidage method)")
                 ->check(CLI::IsMember({"quick", "paper", "trade", "extremes", "rain-down-study"}));
             sub.add_option("--out", o->out, "output folder (results.json, cases/<case>/)");
             sub.add_option("--closure", o->closure,

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 using namespace fluidbed::dem;
 
@@ -23,7 +25,8 @@ struct Impact {
 };
 
 // One collision at normal speed v (relative speed for a pair), no gravity, no friction needed.
-Impact collide(bool with_wall, Mode mode, double e, double v, DampingMapping mapping) {
+Impact collide(bool with_wall, Mode mode, double e, double v, DampingMapping mapping,
+               double steps = steps_per_contact) {
   DemConfig c;
   c.mode = mode;
   c.gravity = 0;
@@ -39,7 +42,7 @@ Impact collide(bool with_wall, Mode mode, double e, double v, DampingMapping map
   const double R_star = with_wall ? radius : 0.5 * radius;
   Impact out;
   out.t_c_theory = hertz_contact_time(m_star, R_star, E_star, v);
-  c.dt = out.t_c_theory / steps_per_contact;
+  c.dt = out.t_c_theory / steps;
   c.allow_unstable_dt = true;  // single collision: the bed-bottom criterion does not apply
   DemSystem s(c);
   const double gap = 5.0 * v * c.dt;  // a few steps of free flight before contact
@@ -56,7 +59,7 @@ Impact collide(bool with_wall, Mode mode, double e, double v, DampingMapping map
   };
   bool touched = false;
   std::int64_t in_contact = 0;
-  for (int k = 0; k < 100 * static_cast<int>(steps_per_contact); ++k) {
+  for (int k = 0; k < 100 * static_cast<int>(steps); ++k) {
     s.step();
     if (overlap() > 0) {
       touched = true;
@@ -101,4 +104,30 @@ TEST_CASE("normal impact: elastic contact duration matches Hertz within 1 %", "[
       INFO((wall ? "wall" : "pair") << " v " << v);
       CHECK(r.duration == Approx(r.t_c_theory).epsilon(duration_tolerance));
     }
+}
+
+TEST_CASE("normal impact: the restitution converges with dt at the integrator's order",
+          "[normal_impact][convergence]") {
+  // The convergence table of the DEM (deal.II step-7 style): the error |e_measured - e| of a
+  // wall impact (e = 0.5, 0.1 m/s, planar) at t_c/25, t_c/50 and t_c/100, and the
+  // observed order log2(err_h / err_h/2). The table is printed in the test log (ctest -V).
+  const double e = 0.5, v = 0.1;
+  std::vector<double> err;
+  std::printf("| steps per contact | dt [s] | measured e | error | observed order |\n"
+              "|---|---|---|---|---|\n");
+  for (double steps : {25.0, 50.0, 100.0}) {
+    const Impact r = collide(true, Mode::planar, e, v, DampingMapping::calibrated, steps);
+    err.push_back(std::fabs(r.restitution - e));
+    const double order = err.size() > 1 ? std::log2(err[err.size() - 2] / err.back()) : NAN;
+    std::printf("| %.1f | %.3e | %.6f | %.3e | %.2f |\n", steps, r.t_c_theory / steps,
+                r.restitution, err.back(), order);
+  }
+  // Velocity Verlet is second order: the observed order must be at least 1.7 on every
+  // refinement (2 less 15 %, as for Poiseuille; measured 1.77 and 2.10; t_c/12.5 is not yet
+  // asymptotic, 1.69). Below t_c/100 the error meets the floor of
+  // the calibrated damping (5e-6 at t_c/200), so the table stops there.
+  for (std::size_t k = 1; k < err.size(); ++k) {
+    INFO("refinement " << k << ": error " << err[k - 1] << " -> " << err[k]);
+    CHECK(std::log2(err[k - 1] / err[k]) >= 1.7);
+  }
 }

@@ -266,6 +266,63 @@ using namespace detail;
 
 // ------------------------------------------------------------------------------ quick suite
 
+/// The quick suite's records that a closure other than the scenes' Di Felice fails, per
+/// closure: a bounded failure with its cause, or its own seeds' scatter range. Measured at
+/// seed 1 with every closure (verification/gold/closures.json); a record not listed passes.
+/// Rows: {case name (an aggregate's: rain-down-fit, alumina-2d-transition), expectation}.
+const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
+  // Beetstra's PBM is marginal for this alumina: u_K/u_D peaks at 1.0005 (eps 0.672), so its
+  // u_mb = 12.3 mm/s moves by several % with any change of the bed; the 12 mm/s run bubbles.
+  const std::string marginal =
+      "Beetstra's PBM barely reaches u_K = u_D (max u_K/u_D = 1.0005 at eps 0.672): its u_mb "
+      "is 12.3 mm/s, 2.5 % above alumina-2d-12.0, which bubbles (4 rising tracks in 0.3 s, "
+      "with the noise floor); a stability margin that thin does not place u_mb to 2.5 %";
+  // The 2D glass bed at 4 mm/s against the same bed as a 1D periodic column (600 particles,
+  // kernel voidage, 8 s at 4 mm/s, mean over [6.5, 8] s; runs of 2026-12-16).
+  auto two_d = [](const std::string& one_d) {
+    return "the 2D bed at eps 0.70-0.74 is denser than the PBM's uniform state, the 1D column "
+           "is not: at 4 mm/s a 1D periodic column of 600 particles read " + one_d +
+           "; Beetstra's 2D bed without its side walls (periodic) read 0.740, as with them "
+           "(0.739). The deficit comes with the 2D bed's lateral structure (cell spread "
+           "0.07-0.08), not with the walls, and grows with the expansion (Di Felice's 2D bed "
+           "at 0.68 passes)";
+  };
+  // The small walled alumina bed's packed line moves with its packing (as Di Felice's, whose
+  // u-mf-up scatters): Ergun's seeds 1-3 straddle the 3 % of three records.
+  const std::string packed_line =
+      "The packed line of the 1200-particle walled bed moves with its packing: its slope and "
+      "both u_mf readings cross the 3 % from one seed to the next.";
+  const std::string same_as_ergun =
+      " Gidaspow is Ergun below eps 0.8, which this bed never reaches: its seed 1 reads "
+      "Ergun's to 2 %, and Ergun's seeds are its range.";
+  static const std::vector<std::pair<std::string, Expectation>> table{
+      {"curve-alumina", scatter_limited("packed-slope-up", {6019.4, 5757.2, 6385.3}, packed_line, "ergun")},
+      {"curve-alumina", scatter_limited("u-mf-up", {0.0033485, 0.0035225, 0.0031662}, packed_line, "ergun")},
+      {"curve-alumina", scatter_limited("u-mf-down", {0.0033248, 0.0034852, 0.0031771}, packed_line, "ergun")},
+      {"curve-alumina", scatter_limited("packed-slope-up", {6019.4, 5757.2, 6385.3},
+                                        packed_line + same_as_ergun, "gidaspow")},
+      {"curve-alumina", scatter_limited("u-mf-up", {0.0033485, 0.0035225, 0.0031662},
+                                        packed_line + same_as_ergun, "gidaspow")},
+      {"curve-alumina", scatter_limited("u-mf-down", {0.0033248, 0.0034852, 0.0031771},
+                                        packed_line + same_as_ergun, "gidaspow")},
+      {"glass-2d-4.0", bounded_failure("steady-voidage", "beetstra", 0.72, 0.76,
+                                       two_d("0.780 against eps_eq 0.7726 (+1.0 %)"))},
+      {"glass-2d-4.0", bounded_failure("steady-voidage", "gidaspow", 0.69, 0.72,
+                                       two_d("0.735 against eps_eq 0.7225 (+1.7 %)"))},
+      {"glass-2d-4.0", bounded_failure("steady-voidage", "rong", 0.69, 0.72,
+                                       two_d("0.731 against eps_eq 0.7250 (+0.8 %)"))},
+      {"alumina-2d-12.0", bounded_failure("regime-bubbling", "beetstra", 1, 1, marginal)},
+      {"alumina-2d-12.0",
+       bounded_failure("steady-voidage", "beetstra", 0.62, 0.655,
+                       "the bed bubbles (" + marginal + "), and a bubbling bed expands less "
+                       "than the uniform eps_eq the PBM gives below its u_mb")},
+      {"alumina-2d-transition",
+       bounded_failure("u_mb-bracket", "beetstra", 0.008, 0.009,
+                       "the bracket of 5 and 12 mm/s misses u_mb by 0.3 mm/s: " + marginal)},
+  };
+  return table;
+}
+
 std::vector<CaseSpec> quick_cases() {
   std::vector<CaseSpec> v;
   {
@@ -343,6 +400,9 @@ std::vector<CaseSpec> quick_cases() {
   // paper system, glass in the 1D water column of glass-column, alumina in the walled 2D air
   // bed of alumina-2d. Tolerances: README, the fluidization curve.
   for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) v.push_back(c);
+  for (CaseSpec& c : v)
+    for (const auto& [case_name, e] : closure_expectations())
+      if (case_name == c.name) c.expected.push_back(e);
   return v;
 }
 
@@ -1453,16 +1513,17 @@ Expectation bounded_failure(const std::string& quantity, const std::string& clos
 }
 
 Expectation scatter_limited(const std::string& quantity, std::initializer_list<double> seeds,
-                            const std::string& why) {
+                            const std::string& why, const std::string& closure) {
   const auto [lo, hi] = std::minmax(seeds);
   const double half_spread = 0.5 * (hi - lo);
   std::string values;
   for (double v : seeds) values += (values.empty() ? "" : ", ") + str(v);
   Expectation e;
   e.quantity = quantity;
-  e.closure = "difelice";  // the scenes' fluid.closure, which quick-seeds.json ran
+  e.closure = closure;  // difelice: the scenes' fluid.closure, which quick-seeds.json ran
   e.range = std::pair{lo - half_spread, hi + half_spread};
-  e.reason = "scatter-limited: seeds 1-3 gave " + values + " (verification/gold/quick-seeds.json), " +
+  e.reason = "scatter-limited: seeds 1-3 of " + closure + " gave " + values +
+             (closure == "difelice" ? " (verification/gold/quick-seeds.json), " : ", ") +
              "a spread that straddles the tolerance; expected within [" + str(e.range->first) +
              ", " + str(e.range->second) + "] (the seeds widened by half their spread), pass or " +
              "fail. " + why;
@@ -1540,6 +1601,8 @@ void transition_records(const std::vector<json>& cases, std::vector<json>& out) 
     r["run"] = g.run;
     r["expected"] = "pass";
     r["expected_reason"] = "";
+    for (const auto& [case_name, e] : closure_expectations())
+      if (case_name == agg.name && e.quantity == "u_mb-bracket" && apply_expectation(e, r)) break;
     out.push_back(r);
   }
 }
@@ -1592,6 +1655,8 @@ void rain_down_fit_records(const std::string& group, const std::vector<json>& ca
     r["expected_reason"] = "";
     for (const Expectation& e : fit_expectations(group))
       if (e.quantity == q && apply_expectation(e, r)) break;
+    for (const auto& [case_name, e] : closure_expectations())
+      if (case_name == agg.name && e.quantity == q && apply_expectation(e, r)) break;
     out.push_back(r);
   };
   auto fit_records = [&](const std::string& method, const std::vector<double>& x,

@@ -83,10 +83,10 @@ struct Expectation {
   std::string closure;   ///< the closure whose runs it applies to; empty: every closure
 };
 
-/// The scatter expectation of a record measured at several seeds: the range [min - w/2,
-/// max + w/2], w = max - min, and a reason that lists the values.
+/// The scatter expectation of a record measured at several seeds of `closure`'s runs: the
+/// range [min - w/2, max + w/2], w = max - min, and a reason that lists the values.
 Expectation scatter_limited(const std::string& quantity, std::initializer_list<double> seeds,
-                            const std::string& why);
+                            const std::string& why, const std::string& closure = "difelice");
 
 /// A bounded expected failure of the record `quantity` on runs of `closure`: measured
 /// expected in [low, high]; `cause` names the run or test that shows why.
