@@ -55,6 +55,7 @@ def main(argv=None):
                      "theory": r.get("theory") if r else None,
                      "pass": r.get("pass") if r else None,
                      "expected": r.get("expected") if r else None,
+                     "expected_range": r.get("expected_range") if r else None,
                      "error_over_tolerance": ratio,
                      "within_seed_scatter": within}
             table.setdefault(closure, {})[n] = entry
@@ -72,11 +73,35 @@ def main(argv=None):
         print(f"{closure}: {len(recs)} records, {len(fails)} fail, {len(beyond)} of them beyond "
               f"the seed scatter: {', '.join(beyond) or '-'}")
     if a.json:
+        out = {"runs": [{"closure": r[0], "commit": r[1]} for r in runs], "records": table}
+        if os.path.exists(a.json):  # the hand-written note and open list are kept
+            with open(a.json, encoding="utf-8") as f:
+                old = json.load(f)
+            out.update({k: old[k] for k in ("note", "open") if k in old})
         with open(a.json, "w", encoding="utf-8") as f:
-            json.dump({"runs": [{"closure": r[0], "commit": r[1]} for r in runs],
-                       "records": table}, f, indent=1, sort_keys=True)
+            json.dump(out, f, indent=1, sort_keys=True)
             f.write("\n")
     return 0
+
+
+def unexplained(doc):
+    """The failures of a closures.json document that carry no expectation: neither an expected
+    failure or scatter range holding the measured value nor an entry of its `open` list (a
+    failure without a tested cause, with what is known). [(closure, record, why)]."""
+    open_items = {(o.get("closure"), o.get("record")) for o in doc.get("open", [])
+                  if o.get("why")}
+    out = []
+    for closure, recs in doc.get("records", {}).items():
+        for name, e in recs.items():
+            if e.get("pass") is not False or e.get("expected") == "info":
+                continue
+            lo_hi, m = e.get("expected_range"), e.get("measured")
+            held = (e.get("expected") in ("fail", "scatter") and isinstance(lo_hi, list)
+                    and len(lo_hi) == 2 and _num(m) and lo_hi[0] <= m <= lo_hi[1])
+            if not held and (closure, name) not in open_items:
+                out.append((closure, name, f"fails (measured {m}) with expected "
+                                           f"{e.get('expected')!r} and no open entry"))
+    return out
 
 
 if __name__ == "__main__":

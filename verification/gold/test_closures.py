@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """closures.py on synthetic runs whose errors are known exactly (reference: the record's own
 tolerance, error over tolerance > 1 fails; a seed file whose worst realisation reaches 1.5):
-a failure within the default closure's seed scatter is marked so, one beyond it is not."""
+a failure within the default closure's seed scatter is marked so, one beyond it is not; and the
+stored closures.json accounts for every failure (an expectation that holds it, or an open entry)."""
 import json
 import os
 import sys
@@ -40,6 +41,26 @@ def main():
         ("two/bad error over tolerance 2.5", abs(got["two"]["bad"]["error_over_tolerance"] - 2.5) < 1e-9),
         ("one/good passes", got["one"]["good"]["pass"] is True),
     ]
+    # unexplained(): a failure is accounted for by a range that holds it or an open entry.
+    doc = {"records": {"x": {
+        "held": {"pass": False, "expected": "fail", "expected_range": [1.0, 1.2], "measured": 1.1},
+        "off": {"pass": False, "expected": "fail", "expected_range": [1.0, 1.2], "measured": 1.3},
+        "open": {"pass": False, "expected": "pass", "measured": 2.0},
+        "bare": {"pass": False, "expected": "pass", "measured": 2.0},
+        "info": {"pass": False, "expected": "info", "measured": 2.0}}},
+        "open": [{"closure": "x", "record": "open", "why": "cause not established"}]}
+    left = sorted(r for _, r, _ in closures.unexplained(doc))
+    checks.append(("unexplained: the off-range and the bare failure only", left == ["bare", "off"]))
+    # The stored measurement: every failure of every closure is accounted for (issue 13:
+    # expectations for all seven closures).
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "closures.json")) as f:
+        stored = json.load(f)
+    missing = closures.unexplained(stored)
+    for c, r, why in missing:
+        print(f"     closures.json: {c} {r}: {why}")
+    checks.append(("closures.json: every failure has an expectation or an open entry",
+                   not missing))
+    checks.append(("closures.json: all seven closures", len(stored.get("records", {})) == 7))
     for label, ok in checks:
         print(("ok   " if ok else "FAIL ") + label)
     return 0 if all(ok for _, ok in checks) else 1

@@ -288,7 +288,7 @@ const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
            "at 0.68 passes)";
   };
   // The small walled alumina bed's packed line moves with its packing (as Di Felice's, whose
-  // u-mf-up scatters): Ergun's seeds 1-3 straddle the 3 % of three records.
+  // u-mf-up scatters): Ergun's and Rong's seeds 1-3 straddle the 3 % of three records.
   const std::string packed_line =
       "The packed line of the 1200-particle walled bed moves with its packing: its slope and "
       "both u_mf readings cross the 3 % from one seed to the next.";
@@ -305,6 +305,13 @@ const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
                                         packed_line + same_as_ergun, "gidaspow")},
       {"curve-alumina", scatter_limited("u-mf-down", {0.0033248, 0.0034852, 0.0031771},
                                         packed_line + same_as_ergun, "gidaspow")},
+      {"curve-alumina", scatter_limited("packed-slope-up", {5607.0, 5362.6, 5949.8}, packed_line, "rong")},
+      {"curve-alumina", scatter_limited("u-mf-up", {0.0035652, 0.0037425, 0.003369}, packed_line, "rong")},
+      {"curve-alumina", scatter_limited("u-mf-down", {0.0036551, 0.0035678, 0.0033422}, packed_line, "rong")},
+      {"rain-down-fit",
+       scatter_limited("u_D-intercept-paper-method", {0.040758, 0.034884, 0.041322},
+                       "The extrapolation of four rain-down speeds amplifies their seed "
+                       "scatter, as on Di Felice (29.8-36.2 mm/s).", "richardson-zaki")},
       {"glass-2d-4.0", bounded_failure("steady-voidage", "beetstra", 0.72, 0.76,
                                        two_d("0.780 against eps_eq 0.7726 (+1.0 %)"))},
       {"glass-2d-4.0", bounded_failure("steady-voidage", "gidaspow", 0.69, 0.72,
