@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "cfd_fields.hpp"
 #include "fluidbed/theory/constants.hpp"
@@ -110,5 +112,63 @@ TEST_CASE("fixed bed under a freeboard settles with dt above the drag relaxation
       REQUIRE_THAT(solver.dpdy_cell(j * g.nx + i), WithinRel(dpdy_bed, tolerance));
     for (int j = bed_rows + margin; j < g.ny; ++j)
       REQUIRE_THAT(solver.dpdy_cell(j * g.nx + i), WithinRel(dpdy_free, tolerance));
+  }
+}
+
+// Convergence (deal.II step-7 style): a graded fixed bed, eps rising linearly from 0.40 at the
+// distributor to 0.60 at the outlet (1D, water, U = 0.1 mm/s so that convection, rho U^2 ~
+// 1e-5 Pa, and the viscous term stay below 1e-5 of the drag), on 10, 20 and 40 cells. Each
+// cell holds eps(y) at its centre and Ergun's beta there. Reference: the exact pressure
+// difference between the bottom and top cell centres, the integral of rho g + beta U / eps^2
+// (Eq. 5 at rest, as above) over that span, by composite Simpson on 20000 intervals. The
+// scheme is second order (cell-centred values, face averages); the observed order
+// log2(e_h / e_h/2) must be at least 1.7 on both refinements (2 less 15 %). The table is
+// printed in the test log.
+TEST_CASE("graded fixed bed: the Ergun pressure drop converges at second order",
+          "[cfd][ergun][convergence]") {
+  const Fluid f{1000.0, 1.3e-3, 200e-6, 1e-4, 1e-3};
+  const double height = 0.02, eps_bottom = 0.40, eps_top = 0.60;
+  auto eps_at = [&](double y) { return eps_bottom + (eps_top - eps_bottom) * y / height; };
+  auto beta_at = [&](double eps) {
+    const double phi = 1 - eps;
+    return ergun_viscous * phi * phi * f.mu / (eps * f.d * f.d) +
+           ergun_inertial * f.rho * phi * (f.U / eps) / f.d;
+  };
+  auto gradient = [&](double y) {  // -dp/dy
+    const double e = eps_at(y);
+    return f.rho * fluidbed::theory::g + beta_at(e) * f.U / (e * e);
+  };
+  auto simpson = [&](double a, double b) {
+    constexpr int n = 20000;
+    const double h = (b - a) / n;
+    double s = gradient(a) + gradient(b);
+    for (int k = 1; k < n; ++k) s += (k % 2 ? 4.0 : 2.0) * gradient(a + k * h);
+    return s * h / 3;
+  };
+  std::vector<double> err;
+  std::printf("| cells | dp reference [Pa] | dp measured [Pa] | relative error | observed order |\n"
+              "|---|---|---|---|---|\n");
+  for (int ny : {10, 20, 40}) {
+    const FluidGrid g{1, ny, 0.002, height, 0.002, false};
+    const double dy = g.dy();
+    test::StepFields fields(g);
+    for (int j = 0; j < ny; ++j) {
+      const double e = eps_at((j + 0.5) * dy);
+      fields.eps_old[j] = fields.eps_new[j] = e;
+      fields.beta[j] = beta_at(e);
+    }
+    FluidSolver solver(g, {f.rho, f.mu}, SideWall::free_slip);
+    solver.initialise_hydrostatic(fields.eps_new, f.U);
+    for (int n = 0; n < 3 * steps; ++n) solver.step(fields.input(f.dt, f.U));
+    const auto& p = solver.pressure();
+    const double measured = p[0] - p[ny - 1];
+    const double reference = simpson(0.5 * dy, height - 0.5 * dy);
+    err.push_back(std::fabs(measured - reference) / reference);
+    const double order = err.size() > 1 ? std::log2(err[err.size() - 2] / err.back()) : NAN;
+    std::printf("| %d | %.8g | %.8g | %.3e | %.2f |\n", ny, reference, measured, err.back(), order);
+  }
+  for (std::size_t k = 1; k < err.size(); ++k) {
+    INFO("refinement " << k << ": error " << err[k - 1] << " -> " << err[k]);
+    CHECK(std::log2(err[k - 1] / err[k]) >= 1.7);
   }
 }
