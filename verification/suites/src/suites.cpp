@@ -246,10 +246,14 @@ CaseSpec alumina_curve_case() {
       "d ln(dp)/d eps ~ -10 on the packed line; 1 % on the plateau: the fluidized bed "
       "carries its weight by drag; the side walls carry ~0.1 % (measured 0.05 %)";
   c.expected = {
-      scatter_limited("levels-settled", {0.00219006, 0.0349396, 0.0276878},
-                      "A 0.06 s level of this 1200-particle walled bed does not settle to "
-                      "0.005 in every realisation; longer holds would, at the quick suite's "
-                      "cost."),
+      // Seeds 1-3 at the holds timed to the bed (hold_down 0.12 s on Di Felice, 3aa507f).
+      scatter_limited("levels-settled", {0.0018192, 0.00666, 0.0012873},
+                      "The re-packing level of this 1200-particle walled bed, held 0.12 s "
+                      "(timed to its fill, timed_curve), settles to 0.005 in two of three "
+                      "realisations (at the 0.10 s hold seeds 2-3 read 0.035 and 0.028)."),
+      scatter_limited("u-mf-down", {0.0040759, 0.004049, 0.0037895},
+                      "The re-packed bed's u_mf moves with how it packed again: 1.8, 1.6 and "
+                      "3.4 % from the PBM's over the three seeds."),
       scatter_limited("u-mf-up", {0.00403911, 0.00428197, 0.00377449},
                       "The rising branch's u_mf is where the packed line meets the plateau, "
                       "and the packed line of the small bed moves with its packing (its slope "
