@@ -283,12 +283,13 @@ def outcome_label(record):
                               "theory and tolerance)")
     if record.get("expected") == "info":
         return "info", f"{'pass' if passed else 'fail'} (informational: not scored)"
+    lo_hi, m = record.get("expected_range"), record.get("measured")
+    within = (isinstance(lo_hi, list) and len(lo_hi) == 2 and _is_number(m)
+              and math.isfinite(m) and lo_hi[0] <= m <= lo_hi[1])
     if record.get("expected") == "scatter":
         # scatter-limited: its seeds straddle the tolerance; held to its expected_range
-        lo_hi, m = record.get("expected_range"), record.get("measured")
         verdict = "pass" if passed else "fail"
-        if not (isinstance(lo_hi, list) and len(lo_hi) == 2 and _is_number(m)
-                and math.isfinite(m) and lo_hi[0] <= m <= lo_hi[1]):
+        if not within:
             return "regression", f"{verdict} (regression: off its scatter range {lo_hi})"
         range_text = f"[{lo_hi[0]:.4g}, {lo_hi[1]:.4g}]"
         if passed:
@@ -298,10 +299,8 @@ def outcome_label(record):
         return "pass", "pass"
     if passed and not expected_pass:
         return "improvement", "pass (improvement: expected to fail)"
-    if not passed and not expected_pass:
-        lo_hi, m = record.get("expected_range"), record.get("measured")
-        if not (isinstance(lo_hi, list) and len(lo_hi) == 2 and _is_number(m)
-                and math.isfinite(m) and lo_hi[0] <= m <= lo_hi[1]):
+    if not passed and not expected_pass:  # a bounded expected failure
+        if not within:
             return "regression", f"fail (regression: off its expected-fail range {lo_hi})"
         return "expected-fail", f"fail (expected, within [{lo_hi[0]:.4g}, {lo_hi[1]:.4g}])"
     return "regression", "fail (regression)"

@@ -3,8 +3,8 @@
 
 Fails when the harness breaks (the command crashes, a case fails to run, a key is missing, a
 scenario is absent), when a record's pass flag differs from the outcome the suite declares
-for it (`expected`: pass, scatter within its range, or fail within its range with a reason), or when a measured value drifts off its band
-of the gold record (verification/gold/quick.json, gold.py; re-bless with a reason when a change
+for it (`expected`: pass; scatter or fail, within its range and with a reason), or when a
+measured value drifts off its band of the gold record (verification/gold/quick.json, gold.py; re-bless with a reason when a change
 is intended). Usage: check_quick_suite.py FLUIDBED DIR
 """
 import json
@@ -48,35 +48,28 @@ def main():
             v = r.get(k)
             if not isinstance(v, (int, float)) or not math.isfinite(v):
                 problems.append(f"{r.get('name')}: {k} = {v!r} is not a finite number")
-        if r.get("expected") == "fail":
-            lo_hi, m = r.get("expected_range"), r.get("measured")
-            if not r.get("expected_reason") or not (isinstance(lo_hi, list) and len(lo_hi) == 2):
-                problems.append(f"{r['name']}: expected fail without a reason and a range")
-            elif not r.get("pass") and not (isinstance(m, (int, float)) and lo_hi[0] <= m <= lo_hi[1]):
-                problems.append(f"{r['name']}: measured {m!r} is off its expected-fail range {lo_hi}"
-                                f" ({r.get('expected_reason')})")
-        if r.get("expected") == "info":
+        expected = r.get("expected")
+        if expected == "info":
             if not r.get("tolerance_reason", "").startswith("not scored"):
                 problems.append(f"{r['name']}: informational without saying why it is not scored")
-        elif r.get("expected") == "scatter":
-            lo_hi = gold.range_of(r)
-            m = r.get("measured")
-            if not r.get("expected_reason") or lo_hi is None:
-                problems.append(f"{r['name']}: scatter-limited without a reason and a range")
+        elif expected in ("scatter", "fail"):
+            # held to expected_range: a scatter-limited record pass or fail, an expected
+            # failure while it fails (one that passes is an improvement)
+            lo_hi, m = r.get("expected_range"), r.get("measured")
+            if not r.get("expected_reason") or not (isinstance(lo_hi, list) and len(lo_hi) == 2):
+                problems.append(f"{r['name']}: expected {expected} without a reason and a range")
+            elif expected == "fail" and r.get("pass"):
+                print(f"IMPROVED: {r['name']} passes but is declared expected fail"
+                      f" (measured {m}, theory {r.get('theory')}); update its expectation")
             elif not (isinstance(m, (int, float)) and lo_hi[0] <= m <= lo_hi[1]):
-                problems.append(f"{r['name']}: measured {m!r} is off its scatter range {lo_hi}"
+                problems.append(f"{r['name']}: measured {m!r} is off its {expected} range {lo_hi}"
                                 f" ({r.get('expected_reason')})")
             else:
-                print(f"SCATTER-LIMITED: {r['name']}: measured {m} within {lo_hi}, "
+                label = "SCATTER-LIMITED" if expected == "scatter" else "EXPECTED FAIL"
+                print(f"{label}: {r['name']}: measured {m} within {lo_hi}, "
                       f"{'pass' if r.get('pass') else 'fail'} against its tolerance")
-        elif r.get("expected") == "fail" and not r.get("pass"):
-            print(f"EXPECTED FAIL: {r['name']}: measured {r.get('measured')} within "
-                  f"{r.get('expected_range')}")
-        elif r.get("pass") and r.get("expected") == "fail":
-            print(f"IMPROVED: {r['name']} passes but is declared expected fail"
-                  f" (measured {r.get('measured')}, theory {r.get('theory')}); update its expectation")
-        elif r.get("pass") != (r.get("expected") == "pass"):
-            problems.append(f"{r['name']}: pass = {r.get('pass')} but expected {r.get('expected')}"
+        elif r.get("pass") != (expected == "pass"):
+            problems.append(f"{r['name']}: pass = {r.get('pass')} but expected {expected}"
                             f" (measured {r.get('measured')}, theory {r.get('theory')},"
                             f" error {r.get('error')}, tolerance {r.get('tolerance')})")
     # The gold record: every measured value within its band of the blessed run (gold.py).

@@ -274,7 +274,7 @@ using namespace detail;
 /// closure: a bounded failure with its cause, or its own seeds' scatter range. Measured at
 /// seed 1 with every closure (verification/gold/closures.json); a record not listed passes.
 /// Rows: {case name (an aggregate's: rain-down-fit, alumina-2d-transition), expectation}.
-const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
+std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
   // Beetstra's PBM is marginal for this alumina: u_K/u_D peaks at 1.0005 (eps 0.672), so its
   // u_mb = 12.3 mm/s moves by several % with any change of the bed; the 12 mm/s run bubbles.
   const std::string marginal =
@@ -299,19 +299,22 @@ const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
   const std::string same_as_ergun =
       " Gidaspow is Ergun below eps 0.8, which this bed never reaches: its seed 1 reads "
       "Ergun's to 2 %, and Ergun's seeds are its range.";
-  static const std::vector<std::pair<std::string, Expectation>> table{
-      {"curve-alumina", scatter_limited("packed-slope-up", {6019.4, 5757.2, 6385.3}, packed_line, "ergun")},
-      {"curve-alumina", scatter_limited("u-mf-up", {0.0033485, 0.0035225, 0.0031662}, packed_line, "ergun")},
-      {"curve-alumina", scatter_limited("u-mf-down", {0.0033248, 0.0034852, 0.0031771}, packed_line, "ergun")},
-      {"curve-alumina", scatter_limited("packed-slope-up", {6019.4, 5757.2, 6385.3},
-                                        packed_line + same_as_ergun, "gidaspow")},
-      {"curve-alumina", scatter_limited("u-mf-up", {0.0033485, 0.0035225, 0.0031662},
-                                        packed_line + same_as_ergun, "gidaspow")},
-      {"curve-alumina", scatter_limited("u-mf-down", {0.0033248, 0.0034852, 0.0031771},
-                                        packed_line + same_as_ergun, "gidaspow")},
-      {"curve-alumina", scatter_limited("packed-slope-up", {5607.0, 5362.6, 5949.8}, packed_line, "rong")},
-      {"curve-alumina", scatter_limited("u-mf-up", {0.0035652, 0.0037425, 0.003369}, packed_line, "rong")},
-      {"curve-alumina", scatter_limited("u-mf-down", {0.0036551, 0.0035678, 0.0033422}, packed_line, "rong")},
+  // Seeds 1-3 of curve-alumina's packed-slope-up [Pa s/m], u-mf-up and u-mf-down [m/s].
+  std::vector<std::pair<std::string, Expectation>> rows;
+  using Seeds = std::initializer_list<double>;
+  auto packed_line_rows = [&](const std::string& closure, const std::string& why, Seeds slope,
+                              Seeds u_mf_up, Seeds u_mf_down) {
+    rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", slope, why, closure)});
+    rows.push_back({"curve-alumina", scatter_limited("u-mf-up", u_mf_up, why, closure)});
+    rows.push_back({"curve-alumina", scatter_limited("u-mf-down", u_mf_down, why, closure)});
+  };
+  for (const auto& [closure, why] : {std::pair{"ergun", packed_line},
+                                     std::pair{"gidaspow", packed_line + same_as_ergun}})
+    packed_line_rows(closure, why, {6019.4, 5757.2, 6385.3}, {0.0033485, 0.0035225, 0.0031662},
+                     {0.0033248, 0.0034852, 0.0031771});
+  packed_line_rows("rong", packed_line, {5607.0, 5362.6, 5949.8},
+                   {0.0035652, 0.0037425, 0.003369}, {0.0036551, 0.0035678, 0.0033422});
+  const std::vector<std::pair<std::string, Expectation>> more{
       {"rain-down-fit",
        scatter_limited("u_D-intercept-paper-method", {0.040758, 0.034884, 0.041322},
                        "The extrapolation of four rain-down speeds amplifies their seed "
@@ -331,6 +334,12 @@ const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
        bounded_failure("u_mb-bracket", "beetstra", 0.008, 0.009,
                        "the bracket of 5 and 12 mm/s misses u_mb by 0.3 mm/s: " + marginal)},
   };
+  rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
+const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
+  static const auto table = build_closure_expectations();
   return table;
 }
 
@@ -916,7 +925,7 @@ json analyse_column(const CaseSpec& spec, const Driven& d, const theory::Particl
   if (spec.score_from_packed) {
     const double eps_start = eb.front();
     const double eps2 = bed.eps_eq(spec.u1);
-    const double dH = H.front() * ((1 - eps_start) / (1 - eps2) - 1);
+    const double dH = height_change(H.front(), eps_start, eps2);
     const auto sl = surface_slope(t, H, 0.0, dH, wo);
     const double theory = theory::ParticleBed::surface_speed(bed.u_mf(), spec.u1);
     recs.push_back(make_record(
@@ -956,7 +965,7 @@ json analyse_column(const CaseSpec& spec, const Driven& d, const theory::Particl
         ++n;
       }
     H0 /= std::max(n, 1);
-    const double dH = H0 * ((1 - st.eps_mean) / (1 - eps2) - 1);
+    const double dH = height_change(H0, st.eps_mean, eps2);
     SlopeWindowOptions ws = wo;
     ws.fraction = spec.steady_slope_fraction;
     const auto sl = surface_slope(t, H, spec.t_step, dH, ws);
@@ -1414,9 +1423,12 @@ bool timed_by_bed(Kind kind) { return scenario(kind).timed != nullptr; }
 
 }  // namespace
 
+double height_change(double H0, double eps_a, double eps_b) {
+  return H0 * ((1 - eps_a) / (1 - eps_b) - 1);  // the particle volume H (1 - eps) conserved
+}
+
 double fill_time(double H0, double eps_a, double eps_b, double u_a, double u_b) {
-  const double dH = H0 * ((1 - eps_a) / (1 - eps_b) - 1);  // particle volume conserved
-  return dH / (u_b - u_a);                                 // Eq. (7): dH/dt = u_b - u_a
+  return height_change(H0, eps_a, eps_b) / (u_b - u_a);  // Eq. (7): dH/dt = u_b - u_a
 }
 
 CaseSpec timed_to_bed(const CaseSpec& spec, const theory::ParticleBed& bed, double H0,

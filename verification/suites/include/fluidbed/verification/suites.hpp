@@ -171,9 +171,13 @@ struct CaseInterrupted : std::runtime_error {
 /// wall_s, ...}, "records": [...], "extra": {...}}. With checkpoints, resumes from dir/checkpoint.
 nlohmann::json run_case(const CaseSpec& spec, const std::string& dir, const CaseOptions& options);
 
+/// Change of a bed's height H0 from voidage eps_a to eps_b: H0 ((1 - eps_a)/(1 - eps_b) - 1),
+/// the particle volume H (1 - eps) conserved [m].
+double height_change(double H0, double eps_a, double eps_b);
+
 /// Time for a bed of height H0 at voidage eps_a, carried at u_a, to fill its new state eps_b
 /// after a step to u_b: the surface moves at u_b - u_a (Eq. 7) until the new state reaches it,
-/// over dH = H0 ((1 - eps_a)/(1 - eps_b) - 1) (the particle volume is conserved) [s].
+/// over height_change(H0, eps_a, eps_b) [s].
 double fill_time(double H0, double eps_a, double eps_b, double u_a, double u_b);
 
 /// The case's schedule timed to its bed: a column's step and end, a regime's snapshot window,
