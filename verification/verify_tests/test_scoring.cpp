@@ -152,18 +152,21 @@ TEST_CASE("a uniform dilute bed of few particles per cell is not bubbling: the n
       std::vector<VoidageField> snaps;
       for (int s = 0; s < 50; ++s) snaps.push_back(noisy_bed(6, 40, 30, st.eps, st.sd, rng, 0.02 * s));
       bubbling += classify_regime(snaps).bubbling;
-      BubbleOptions no_floor;
+      BubbleOptions no_floor;  // the detector before the floor, the speed bound and the chance level
       no_floor.noise_sigmas = 0;
+      no_floor.jitter_cells = 4.0;
+      no_floor.max_rise_speed = 0.0;
+      no_floor.subtract_chance = false;
       if (seed == 1) CHECK(classify_regime(snaps, no_floor).bubbling);  // the old reading
     }
     CHECK(bubbling == 0);
   }
   // The floor leaves a real void visible: 2 x 2 bubbles of empty cells rising one cell per
-  // snapshot through the same dilute noise is found and tracked.
+  // snapshot (2 ms apart: 125 mm/s) through the same dilute noise are found and tracked.
   std::mt19937_64 rng(7);
   std::vector<VoidageField> snaps;
   for (int s = 0; s < 12; ++s) {
-    auto f = noisy_bed(6, 40, 30, 0.71, 0.085, rng, 0.02 * s);
+    auto f = noisy_bed(6, 40, 30, 0.71, 0.085, rng, 0.002 * s);
     for (int k : {0, 1})
       for (int dj = 0; dj < 2; ++dj)
         for (int di = 0; di < 2; ++di) {
@@ -342,4 +345,62 @@ TEST_CASE("fluidization curve: levels and the lab's reading", "[scoring][curve]"
   // No packed or no fluidized level: u_mf is not read (0), never extrapolated.
   CHECK(read_curve(levels, true, W, 0.5, 5.5, shape, inverse).u_mf == 0.0);
   CHECK(read_curve(levels, true, W, 4.5, 100, shape, inverse).u_mf == 0.0);
+}
+
+TEST_CASE("voids that appear at random places are not rising bubbles: the chance level",
+          "[scoring]") {
+  // The paper's alumina bed at 12 mm/s carries about 4 voids per snapshot (1970 in 501
+  // snapshots, 2 ms apart, 0.3 mm cells). With a fixed match distance of 4 cells per snapshot
+  // its snapshots in random order gave 24-34 rising tracks against 27 in order: chance
+  // matching alone. Here: 8 voids of 2 x 2 cells at random places in each of 200 snapshots,
+  // 2 ms apart, in a 25 x 60-cell bed of 0.2 x 0.3 mm cells; nothing rises. The fixed jump
+  // finds 9-18 rising tracks in each of the 5 realisations (measured when the bound came).
+  const int nx = 25, ny = 80, bed = 60;
+  const int voids_per_snapshot = 8;
+  const auto random_voids = [&](std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_int_distribution<int> col(0, nx - 2), row(0, bed - 10);
+    std::vector<VoidageField> snaps;
+    for (int s = 0; s < 200; ++s) {
+      auto f = noisy_bed(nx, ny, bed, 0.52, 0.03, rng, 0.002 * s);
+      f.dx = 2e-4;
+      f.dy = 3e-4;
+      for (int v = 0; v < voids_per_snapshot; ++v) {
+        const int i = col(rng), j = row(rng);
+        for (int dj = 0; dj < 2; ++dj)
+          for (int di = 0; di < 2; ++di) f.eps[std::size_t((j + dj) * nx + i + di)] = 0.75;
+      }
+      snaps.push_back(f);
+    }
+    return snaps;
+  };
+  BubbleOptions fixed_jump;  // the tracker before the bound: 4 cells per snapshot, no chance
+  fixed_jump.jitter_cells = 4.0;
+  fixed_jump.max_rise_speed = 0.0;
+  fixed_jump.subtract_chance = false;
+  int old_reading = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto snaps = random_voids(seed);
+    old_reading += classify_regime(snaps, fixed_jump).rising_tracks >= 2;
+    const auto r = classify_regime(snaps);
+    CHECK_FALSE(r.bubbling);
+    CHECK(r.rising_tracks - r.chance_tracks < 2);
+  }
+  CHECK(old_reading == 5);
+  // The same bed with two 2 x 2 voids rising 0.1 cell per snapshot (15 mm/s) on top of the
+  // random ones: bubbling, above the chance level (6 tracks against 0 when written).
+  auto snaps = random_voids(9);
+  for (int s = 0; s < 200; ++s)
+    for (int k : {0, 1}) {
+      const int j = 2 + (s / 10) + 20 * k, i = 5 + 12 * k;
+      if (j + 1 >= bed) continue;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di)
+          snaps[std::size_t(s)].eps[std::size_t((j + dj) * nx + i + di)] = 0.9;
+    }
+  const auto r = classify_regime(snaps);
+  CHECK(r.bubbling);
+  CHECK(r.rising_tracks >= r.chance_tracks + 2);
+  // (Their speed is not asserted: random voids that touch a rising one shift its centroid; the
+  // first test above checks the speed of clean bubbles.)
 }

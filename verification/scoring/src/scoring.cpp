@@ -217,35 +217,38 @@ FieldAnalysis find_bubbles(const VoidageField& f, const BubbleOptions& o) {
   return a;
 }
 
-RegimeResult classify_regime(std::span<const VoidageField> snaps, const BubbleOptions& o) {
+namespace {
+
+struct TrackCount {
+  int rising = 0;
+  double speed_sum = 0;  ///< sum of the rising tracks' mean speeds [m/s]
+};
+
+/// Greedy nearest matching of each snapshot's bubbles to the tracks open after the previous
+/// snapshot; bubbles[k] is matched as if seen at t[k].
+TrackCount track_bubbles(const std::vector<std::vector<Bubble>>& bubbles,
+                         std::span<const double> t, double dx, double dy,
+                         const BubbleOptions& o) {
   struct Track {
-    double x0, y0, t0, x, y, t;
+    double y0, t0, x, y, t;
     int count;
     bool open;
   };
-  RegimeResult r;
-  r.snapshots = static_cast<int>(snaps.size());
-  if (snaps.empty()) return r;
   std::vector<Track> tracks;
-  int with = 0;
-  double sum_mean = 0, sum_std = 0;
-  for (const auto& f : snaps) {
-    const auto a = find_bubbles(f, o);
-    sum_mean += a.eps_mean;
-    sum_std += a.eps_std;
-    r.bubble_detections += static_cast<int>(a.bubbles.size());
-    if (!a.bubbles.empty()) ++with;
-    // Greedy nearest matching of this snapshot's bubbles to the tracks open after the last one.
-    std::vector<char> used(a.bubbles.size(), 0);
+  for (std::size_t k = 0; k < bubbles.size(); ++k) {
+    const auto& bs = bubbles[k];
+    const double dt_snap = k > 0 ? t[k] - t[k - 1] : 0.0;
+    const double max_jump = o.jitter_cells + o.max_rise_speed * std::max(0.0, dt_snap) / dy;
+    std::vector<char> used(bs.size(), 0);
     for (auto& tr : tracks) {
       if (!tr.open) continue;
       int best = -1;
       double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t b = 0; b < a.bubbles.size(); ++b) {
+      for (std::size_t b = 0; b < bs.size(); ++b) {
         if (used[b]) continue;
-        const double ddx = (a.bubbles[b].x - tr.x) / f.dx, ddy = (a.bubbles[b].y - tr.y) / f.dy;
+        const double ddx = (bs[b].x - tr.x) / dx, ddy = (bs[b].y - tr.y) / dy;
         const double d = std::hypot(ddx, ddy);
-        if (ddy < -1.0 || d > o.max_jump_cells) continue;
+        if (ddy < -1.0 || d > max_jump) continue;
         if (d < best_d) {
           best_d = d;
           best = static_cast<int>(b);
@@ -256,28 +259,56 @@ RegimeResult classify_regime(std::span<const VoidageField> snaps, const BubbleOp
         continue;
       }
       used[idx(best)] = 1;
-      tr.x = a.bubbles[idx(best)].x;
-      tr.y = a.bubbles[idx(best)].y;
-      tr.t = f.t;
+      tr.x = bs[idx(best)].x;
+      tr.y = bs[idx(best)].y;
+      tr.t = t[k];
       ++tr.count;
     }
-    for (std::size_t b = 0; b < a.bubbles.size(); ++b)
-      if (!used[b])
-        tracks.push_back({a.bubbles[b].x, a.bubbles[b].y, f.t, a.bubbles[b].x, a.bubbles[b].y,
-                          f.t, 1, true});
+    for (std::size_t b = 0; b < bs.size(); ++b)
+      if (!used[b]) tracks.push_back({bs[b].y, t[k], bs[b].x, bs[b].y, t[k], 1, true});
   }
-  const double dy = snaps.front().dy;
-  double speed_sum = 0;
+  TrackCount c;
   for (const auto& tr : tracks) {
     if (tr.count < o.min_track_snapshots || tr.y - tr.y0 < o.min_rise_cells * dy) continue;
-    ++r.rising_tracks;
-    if (tr.t > tr.t0) speed_sum += (tr.y - tr.y0) / (tr.t - tr.t0);
+    ++c.rising;
+    if (tr.t > tr.t0) c.speed_sum += (tr.y - tr.y0) / (tr.t - tr.t0);
   }
-  r.mean_rise_speed = r.rising_tracks ? speed_sum / r.rising_tracks : 0.0;
+  return c;
+}
+
+}  // namespace
+
+RegimeResult classify_regime(std::span<const VoidageField> snaps, const BubbleOptions& o) {
+  RegimeResult r;
+  r.snapshots = static_cast<int>(snaps.size());
+  if (snaps.empty()) return r;
+  std::vector<std::vector<Bubble>> bubbles;
+  std::vector<double> t;
+  int with = 0;
+  double sum_mean = 0, sum_std = 0;
+  for (const auto& f : snaps) {
+    auto a = find_bubbles(f, o);
+    sum_mean += a.eps_mean;
+    sum_std += a.eps_std;
+    r.bubble_detections += static_cast<int>(a.bubbles.size());
+    if (!a.bubbles.empty()) ++with;
+    bubbles.push_back(std::move(a.bubbles));
+    t.push_back(f.t);
+  }
+  const double dx = snaps.front().dx, dy = snaps.front().dy;
+  const auto real = track_bubbles(bubbles, t, dx, dy, o);
+  r.rising_tracks = real.rising;
+  r.mean_rise_speed = real.rising ? real.speed_sum / real.rising : 0.0;
+  // The chance level: the same bubbles in reversed time. A rising bubble runs down then and
+  // is not counted; voids that come and go at random places match as often either way.
+  std::vector<std::vector<Bubble>> reversed(bubbles.rbegin(), bubbles.rend());
+  std::vector<double> t_reversed;
+  for (auto it = t.rbegin(); it != t.rend(); ++it) t_reversed.push_back(t.back() - *it + t.front());
+  r.chance_tracks = track_bubbles(reversed, t_reversed, dx, dy, o).rising;
   r.snapshots_with_bubbles = double(with) / double(snaps.size());
   r.eps_mean = sum_mean / double(snaps.size());
   r.eps_std = sum_std / double(snaps.size());
-  r.bubbling = r.rising_tracks >= o.min_rising_tracks;
+  r.bubbling = r.rising_tracks - (o.subtract_chance ? r.chance_tracks : 0) >= o.min_rising_tracks;
   return r;
 }
 

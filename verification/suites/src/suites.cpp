@@ -1038,13 +1038,17 @@ json analyse_regime(const CaseSpec& spec, const Driven& d, const theory::Particl
                {"eps_mean_cells", rg.eps_mean},
                {"eps_std_cells", rg.eps_std},
                {"mean_rise_speed", rg.mean_rise_speed},
+               {"chance_tracks", rg.chance_tracks},
                {"eps_mb", mb.eps_mb ? json(*mb.eps_mb) : json(nullptr)},
                {"u_mb", mb.u_mb ? json(*mb.u_mb) : json(nullptr)},
                {"max_uK_over_uD", mb.max_uK_over_uD},
-               {"criterion", "bubbling if >= 2 tracks of >= 2-cell regions with eps > "
+               {"criterion", "bubbling if the tracks of >= 2-cell regions with eps > "
                              "min(eps_mean + 0.15, 0.8) and > median + 2 sigma (1.4826 MAD) "
-                             "of the bed cells inside the bed rise >= 3 cells over >= 3 "
-                             "snapshots; measured/theory 1 = bubbling, 0 = homogeneous"}};
+                             "of the bed cells inside the bed that rise >= 3 cells over >= 3 "
+                             "snapshots (moving <= 1 cell + 0.15 m/s x the snapshot interval "
+                             "between snapshots) outnumber by >= 2 those found in reversed "
+                             "time (chance_tracks: voids that sink); measured/theory "
+                             "1 = bubbling, 0 = homogeneous"}};
   double bubbling = rg.bubbling ? 1.0 : 0.0;
   if (stored_regime) {
     bubbling = stored_regime->at("measured").get<double>();

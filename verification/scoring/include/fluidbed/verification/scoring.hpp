@@ -113,14 +113,23 @@ struct BubbleOptions {
   double bed_top_fraction = 0.9;
   double occupied_phi = 0.05; ///< row solid fraction above which a row holds bed [-]
   /// Tracking: a bubble continues in the next snapshot if a bubble's centroid lies within
-  /// max_jump_cells cells (Euclidean, in cell units) and not below by more than one cell.
-  double max_jump_cells = 4.0;
+  /// jitter_cells + max_rise_speed x (t_k - t_(k-1)) / dy cells (Euclidean, in cell units) and
+  /// not below by more than one cell. The jitter is the centroid's wander as edge cells cross
+  /// the threshold; the speed bounds a bubble's rise: the paper beds' tracks rise at 31-74 mm/s
+  /// (alumina at 7-12 mm/s), and a 2D bubble as wide as the 5 mm bed rises at about
+  /// 0.5 sqrt(g D) = 0.11 m/s. At 2 ms between snapshots on 0.3 mm cells the bound is 2 cells.
+  /// A fixed 4 cells per snapshot (600 mm/s there) matched unrelated voids: the 12 mm/s paper
+  /// bed with its snapshots in random order gave 24-34 "rising tracks", as many as in order.
+  double jitter_cells = 1.0;
+  double max_rise_speed = 0.15;  ///< [m/s]
   /// A track counts as a rising bubble when it lives >= min_track_snapshots snapshots and its
   /// centroid rises by >= min_rise_cells cells.
   int min_track_snapshots = 3;
   double min_rise_cells = 3.0;
-  /// Bubbling when at least this many rising tracks are found.
+  /// Bubbling when the rising tracks exceed the chance level (chance_tracks, when
+  /// subtract_chance) by at least this many.
   int min_rising_tracks = 2;
+  bool subtract_chance = true;
 };
 
 struct Bubble {
@@ -147,9 +156,13 @@ struct RegimeResult {
   double eps_mean = 0;          ///< mean over snapshots [-]
   double eps_std = 0;           ///< mean spatial std over snapshots [-]
   double mean_rise_speed = 0;   ///< mean centroid rise speed of the rising tracks [m/s]
+  /// Rising tracks of the same snapshots in reversed time (voids that sink): the chance level
+  /// of matching voids that come and go at random places.
+  int chance_tracks = 0;
   int snapshots = 0;
 };
-/// Tracks bubbles over time-ordered snapshots and classifies the regime.
+/// Tracks bubbles over time-ordered snapshots and classifies the regime: bubbling when the
+/// rising tracks exceed their chance level by min_rising_tracks.
 RegimeResult classify_regime(std::span<const VoidageField> snapshots,
                              const BubbleOptions& options = {});
 
