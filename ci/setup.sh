@@ -6,7 +6,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"
 
 packages=(cmake g++ libeigen3-dev libgsl-dev catch2 libbenchmark-dev libtomlplusplus-dev
-          libcli11-dev nlohmann-json3-dev python3-numpy python3-matplotlib)
+          libcli11-dev nlohmann-json3-dev python3-numpy python3-matplotlib
+          munge slurmctld slurmd slurm-client)  # the last four: verify:slurm (issue 15)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

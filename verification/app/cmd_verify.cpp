@@ -11,13 +11,11 @@
 #include "fluidbed/solver/scene.hpp"
 #include "fluidbed/theory/drag.hpp"
 
+#include "fluidbed/verification/executor.hpp"
 #include "fluidbed/verification/suites.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,7 +33,6 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
 
 
 namespace fluidbed::app {
@@ -58,6 +55,8 @@ struct VerifyOptions {
   bool resume = false;
   bool list = false;
   bool rescore = false;
+  std::string executor = "local";   // local | slurm
+  v::SlurmOptions slurm;            // --partition, --time, --mem, --account, --sbatch-arg, --poll
 };
 
 std::string tail_of(const fs::path& p, std::size_t n = 600) {
@@ -106,10 +105,11 @@ int run_one(const VerifyOptions& o) {
   return 2;
 }
 
-pid_t spawn_case(const VerifyOptions& o, const std::string& name, const fs::path& dir) {
-  fs::create_directories(dir);
-  std::vector<std::string> args{"fluidbed", "verify", "--suite", o.suite, "--case", name,
-                                "--out", dir.string(), "--checkpoint-every",
+/// The arguments of one case's process (after the program name).
+std::vector<std::string> case_args(const VerifyOptions& o, const std::string& name,
+                                   const fs::path& dir) {
+  std::vector<std::string> args{"verify", "--suite", o.suite, "--case", name,
+                                "--out", fs::absolute(dir).string(), "--checkpoint-every",
                                 std::to_string(o.checkpoint_every)};
   if (o.rescore) args.push_back("--rescore");
   for (const auto& a : o.sets) {
@@ -120,25 +120,7 @@ pid_t spawn_case(const VerifyOptions& o, const std::string& name, const fs::path
     args.push_back("--closure");
     args.push_back(o.closure);
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s{"OMP_NUM_THREADS=1"};
-  for (char** e = environ; *e; ++e)
-    if (std::string(*e).rfind("OMP_NUM_THREADS=", 0) != 0) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  const std::string log = (dir / "log.txt").string();
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("fluidbed verify: cannot start a case process");
-  return pid;
+  return args;
 }
 
 /// DIR/theory/<scene>.json: the PBM of each scene the runs used, on the runs' closure, at the
@@ -238,8 +220,22 @@ int run_suite(const VerifyOptions& o) {
     }
   }
   const fs::path out = o.out;
+  const fs::path program = fs::read_symlink("/proc/self/exe");
+  std::unique_ptr<v::Executor> executor;
+  int jobs = 0;
+  if (o.executor == "slurm") {
+    v::SlurmOptions so = o.slurm;
+    so.program = program;
+    so.out = fs::absolute(out);
+    so.job_name = "fluidbed-" + o.suite;
+    so.max_parallel = o.jobs;
+    executor = v::slurm_executor(so);  // checks its options before anything runs
+    jobs = o.jobs;
+  } else {
+    jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    executor = v::local_executor(program, jobs);
+  }
   fs::create_directories(out / "cases");
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   VerifyOptions co = o;
   if (co.checkpoint_every < 0) co.checkpoint_every = o.suite == "paper" ? 600.0 : 0.0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -266,52 +262,45 @@ int run_suite(const VerifyOptions& o) {
     }
     todo.push_back(&c);
   }
-  std::printf("[verify] suite %s: %zu cases to run, %d at a time, output %s\n", o.suite.c_str(),
-              todo.size(), jobs, out.c_str());
+  std::printf("[verify] suite %s: %zu cases to run, %s, output %s\n", o.suite.c_str(),
+              todo.size(), executor->describe().c_str(), out.c_str());
   std::fflush(stdout);
-  std::map<pid_t, std::pair<std::string, std::chrono::steady_clock::time_point>> running;
-  std::size_t next = 0;
+  std::vector<v::CaseTask> tasks;
+  for (const auto* c : todo) {
+    const fs::path dir = out / "cases" / c->name;
+    fs::create_directories(dir);
+    tasks.push_back({c->name, dir, case_args(co, c->name, dir)});
+  }
   int failures_to_run = 0;
   std::map<std::string, std::string> errors;  // log tails of the cases that failed to run
   std::map<std::string, json> failures;       // their failure.json: outcome and message
-  auto last_report = std::chrono::steady_clock::now();
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
-      const auto& c = *todo[next++];
-      const pid_t pid = spawn_case(co, c.name, out / "cases" / c.name);
-      running[pid] = {c.name, std::chrono::steady_clock::now()};
-      std::printf("[verify] started %s (pid %d)\n", c.name.c_str(), static_cast<int>(pid));
-      std::fflush(stdout);
-    }
-    int status = 0;
-    const pid_t done = waitpid(-1, &status, WNOHANG);
-    if (done > 0 && running.count(done)) {
-      const auto [name, start] = running[done];
-      running.erase(done);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (!ok) {
-        ++failures_to_run;
-        errors[name] = tail_of(out / "cases" / name / "log.txt");
-        const fs::path fj = out / "cases" / name / "failure.json";
-        if (fs::exists(fj)) std::ifstream(fj) >> failures[name];
-      }
-      std::printf("[verify] finished %s in %.0f s: %s\n", name.c_str(), wall,
-                  ok ? "ok" : "FAILED TO RUN (see its log.txt)");
-      std::fflush(stdout);
-      continue;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_report).count() > 60) {
-      for (const auto& [pid, info] : running) {
-        const auto line = last_line_with(out / "cases" / info.first / "log.txt", "[progress]");
-        if (!line.empty()) std::printf("%s\n", line.c_str());
-      }
-      std::fflush(stdout);
-      last_report = now;
-    }
-  }
+  std::vector<std::string> running;
+  executor->run(
+      tasks,
+      [&](const std::string& name, const std::string& id) {
+        running.push_back(name);
+        std::printf("[verify] started %s (%s)\n", name.c_str(), id.c_str());
+        std::fflush(stdout);
+      },
+      [&](const v::TaskEnd& e) {
+        running.erase(std::remove(running.begin(), running.end(), e.name), running.end());
+        if (!e.ok) {
+          ++failures_to_run;
+          errors[e.name] = tail_of(out / "cases" / e.name / "log.txt");
+          const fs::path fj = out / "cases" / e.name / "failure.json";
+          if (fs::exists(fj)) std::ifstream(fj) >> failures[e.name];
+        }
+        std::printf("[verify] finished %s in %.0f s: %s\n", e.name.c_str(), e.wall_s,
+                    e.ok ? "ok" : ("FAILED TO RUN (" + e.state + "; see its log.txt)").c_str());
+        std::fflush(stdout);
+      },
+      [&] {
+        for (const auto& name : running) {
+          const auto line = last_line_with(out / "cases" / name / "log.txt", "[progress]");
+          if (!line.empty()) std::printf("%s\n", line.c_str());
+        }
+        std::fflush(stdout);
+      });
   // Gather.
   std::vector<json> case_jsons;
   std::map<std::string, json> by_name;
@@ -404,7 +393,7 @@ Subcommand verify_command() {
             sub.add_option("--set", o->sets,
                            "KEY=VALUE on every case's scene, after the case's own settings "
                            "(repeatable; recorded in each run's overrides)");
-            sub.add_option("--jobs", o->jobs, "cases at a time (default: the number of cores)");
+            sub.add_option("--jobs", o->jobs, "cases at a time (default: the number of cores; slurm: the array's limit, default none)");
             sub.add_option("--checkpoint-every", o->checkpoint_every,
                            "wall seconds between checkpoints (default: paper 600, quick none)");
             sub.add_flag("--resume", o->resume,
@@ -412,6 +401,19 @@ Subcommand verify_command() {
             sub.add_flag("--list", o->list, "list the suite's cases");
             sub.add_flag("--rescore", o->rescore,
                          "score finished cases again from their files, without running them");
+            sub.add_option("--executor", o->executor,
+                           "where the cases run: local (a process pool here, the default) or "
+                           "slurm (a job array; docs/cluster.md)")
+                ->check(CLI::IsMember({"local", "slurm"}));
+            sub.add_option("--partition", o->slurm.partition, "slurm: sbatch --partition");
+            sub.add_option("--time", o->slurm.time,
+                           "slurm: time limit per case (sbatch --time: M, H:M:S, D-H:M:S...)");
+            sub.add_option("--mem", o->slurm.mem, "slurm: memory per case (sbatch --mem, e.g. 2G)");
+            sub.add_option("--account", o->slurm.account, "slurm: sbatch --account");
+            sub.add_option("--sbatch-arg", o->slurm.sbatch_args,
+                           "slurm: a further sbatch argument, as given (repeatable)");
+            sub.add_option("--poll", o->slurm.poll_s,
+                           "slurm: seconds between squeue polls (default 10)");
             sub.add_option("--case", o->only_case, "(internal) run one case in this process")
                 ->group("");
             return [o] { return o->only_case.empty() ? run_suite(*o) : run_one(*o); };

@@ -19,10 +19,10 @@ def main():
     os.makedirs(work)
     problems = []
 
-    def expect_error(name, args, *needles):
+    def expect_error(name, args, *needles, env=None):
         out = os.path.join(work, name)
         r = subprocess.run([exe, "verify", *args, "--out", out], capture_output=True, text=True,
-                           timeout=60)
+                           timeout=60, env=env)
         started = os.path.isdir(os.path.join(out, "cases")) and any(
             os.path.exists(os.path.join(out, "cases", c, "log.txt"))
             for c in os.listdir(os.path.join(out, "cases")))
@@ -41,6 +41,16 @@ def main():
                  "--set fluid.viscosity=1 (case glass-column)", "unknown scene key 'fluid.viscosity'")
     expect_error("set-range", ["--suite", "extremes", "--set", "packing.settle_stiffness=2"],
                  "--set packing.settle_stiffness=2", "outside the allowed range (0, 1]")
+    # the Slurm executor's options (checked before sbatch is looked for or anything submitted)
+    expect_error("slurm-time", ["--suite", "quick", "--executor", "slurm", "--time", "1h"],
+                 "--time 1h is not a Slurm time", "D-H:M:S")
+    expect_error("slurm-mem", ["--suite", "quick", "--executor", "slurm", "--mem", "2GB"],
+                 "--mem 2GB is not a memory size", "K, M, G or T")
+    expect_error("slurm-poll", ["--suite", "quick", "--executor", "slurm", "--poll", "0"],
+                 "--poll 0", "outside the allowed range (0, 3600]")
+    expect_error("slurm-path", ["--suite", "quick", "--executor", "slurm"],
+                 "--executor slurm needs sbatch on PATH", env={"PATH": "/nonexistent"})
+    expect_error("executor", ["--suite", "quick", "--executor", "nosuch"], "--executor", "local")
     # a folder of the quick suite, rescored as the paper suite
     other = os.path.join(work, "rescore")
     os.makedirs(other)

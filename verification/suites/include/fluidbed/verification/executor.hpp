@@ -1,0 +1,72 @@
+#pragma once
+// Executors: where a suite's cases run. Each case is one process,
+//   fluidbed verify --suite S --case NAME --out DIR/cases/NAME ...
+// that writes its case.json when it finishes and resumes from the checkpoint in its folder when
+// started again. An executor only starts those processes and says when each has ended; the
+// suite's selection before and its gathering after are the same for every executor.
+//   local: a pool of child processes on this machine, `jobs` at a time (the default).
+//   slurm: one Slurm job array (sbatch), followed with squeue, its tasks' end states from sacct
+//          (or scontrol where accounting is off); a later --resume adopts the tasks still queued
+//          or running and resubmits those that failed or were killed.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fluidbed::verification {
+
+/// One case to run: its name, its folder (log.txt is written there) and the arguments of its
+/// process after the program name.
+struct CaseTask {
+  std::string name;
+  std::filesystem::path dir;
+  std::vector<std::string> args;
+};
+
+/// How a case's process ended.
+struct TaskEnd {
+  std::string name;
+  bool ok = false;      ///< exit status 0 and its case.json written
+  double wall_s = 0;    ///< from start (or submission, for Slurm) to the end seen [s]
+  std::string state;    ///< "exit 0", "exit 2", "signal 9"; Slurm: COMPLETED, FAILED, CANCELLED...
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  /// Runs every task; on_start(name, id) when one starts or is submitted, on_end as each ends
+  /// (in the order they end), on_tick about every poll while any runs. Returns when all ended.
+  virtual void run(const std::vector<CaseTask>& tasks,
+                   const std::function<void(const std::string&, const std::string&)>& on_start,
+                   const std::function<void(const TaskEnd&)>& on_end,
+                   const std::function<void()>& on_tick) = 0;
+  virtual std::string describe() const = 0;  ///< "2 at a time on this machine", "Slurm job 12"
+};
+
+/// The local pool: `jobs` processes at a time, each with OMP_NUM_THREADS=1.
+std::unique_ptr<Executor> local_executor(std::filesystem::path program, int jobs);
+
+struct SlurmOptions {
+  std::filesystem::path program;  ///< the fluidbed binary, as the compute nodes see it
+  std::filesystem::path out;      ///< the suite's folder (state in out/slurm/)
+  std::string job_name = "fluidbed";
+  std::string partition;          ///< --partition; empty: the cluster's default
+  std::string time;               ///< --time per task (Slurm's formats); empty: the default
+  std::string mem;                ///< --mem per task (e.g. 2G); empty: the default
+  std::string account;            ///< --account; empty: none
+  std::vector<std::string> sbatch_args;  ///< further sbatch arguments, as given
+  int max_parallel = 0;           ///< tasks at once (--array=...%N); 0: no limit
+  double poll_s = 10;             ///< seconds between squeue polls
+};
+
+/// Checks the options (the formats of --time and --mem, sbatch on PATH) and returns the
+/// executor; std::invalid_argument names the option, its value and what is allowed.
+std::unique_ptr<Executor> slurm_executor(const SlurmOptions& options);
+
+/// Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S (digits only).
+bool valid_slurm_time(const std::string& s);
+/// A memory size: digits with an optional K, M, G or T.
+bool valid_slurm_mem(const std::string& s);
+
+}  // namespace fluidbed::verification
