@@ -220,12 +220,15 @@ int run_suite(const VerifyOptions& o) {
     }
   }
   const fs::path out = o.out;
-  const fs::path program = fs::read_symlink("/proc/self/exe");
+  // Local cases run the running binary itself (/proc/self/exe: the same file even if it is
+  // rebuilt meanwhile); Slurm tasks a copy of it in OUT/slurm/.
+  const fs::path self = "/proc/self/exe";
   std::unique_ptr<v::Executor> executor;
   int jobs = 0;
   if (o.executor == "slurm") {
     v::SlurmOptions so = o.slurm;
-    so.program = program;
+    so.program = self;
+    so.resume = o.resume;
     so.out = fs::absolute(out);
     so.job_name = "fluidbed-" + o.suite;
     so.max_parallel = o.jobs;
@@ -233,7 +236,7 @@ int run_suite(const VerifyOptions& o) {
     jobs = o.jobs;
   } else {
     jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    executor = v::local_executor(program, jobs);
+    executor = v::local_executor(self, jobs);
   }
   fs::create_directories(out / "cases");
   VerifyOptions co = o;
@@ -249,18 +252,25 @@ int run_suite(const VerifyOptions& o) {
       std::printf("[verify] %s: done earlier (resume), kept\n", c.name.c_str());
       continue;
     }
+    todo.push_back(&c);
+  }
+  {
+    std::vector<std::string> names;
+    for (const auto* c : todo) names.push_back(c->name);
+    executor->before_start(names);  // may refuse (Slurm tasks of an earlier run still live)
+  }
+  for (const auto* c : todo) {
+    const fs::path dir = out / "cases" / c->name;
     if (!o.rescore) {
-      fs::remove(cj);
-      fs::remove(out / "cases" / c.name / "failure.json");
+      fs::remove(dir / "case.json");
+      fs::remove(dir / "failure.json");
     }
     if (!o.resume && !o.rescore) {  // a fresh run: no checkpoint of an earlier one is kept
-      const fs::path dir = out / "cases" / c.name;
       for (const char* f : {"case_state.json", "packed.ckpt", "packed.json", "checkpoint.json",
                             "checkpoint.bin"})
         fs::remove(dir / f);
       fs::remove_all(dir / "checkpoint");
     }
-    todo.push_back(&c);
   }
   std::printf("[verify] suite %s: %zu cases to run, %s, output %s\n", o.suite.c_str(),
               todo.size(), executor->describe().c_str(), out.c_str());
@@ -346,6 +356,7 @@ int run_suite(const VerifyOptions& o) {
            {"commit", fluidbed::solver::commit()},
            {"wall_s", wall},
            {"jobs", jobs},
+           {"executor", executor->name()},
            {"passed", passed},
            {"records", records.size()},
            {"unexpected_outcomes", mismatches},

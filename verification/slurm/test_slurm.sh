@@ -9,16 +9,18 @@
 #      (scancel) once a checkpoint is written: verify must report it failed to run (exit 2);
 #      `verify --resume --executor slurm` resubmits it, the task resumes from the checkpoint, and
 #      its records must equal those of the same case run locally without a stop;
-#   3. kills verify itself (not the task) mid-run: --resume must adopt the running task (no
-#      second submission) and gather the same records.
+#   3. kills verify itself (not the task) mid-run: a fresh run of the folder must be refused
+#      while the task runs; --resume must adopt the running task (no second submission) and
+#      gather the same records.
 # Exits 77 (CTest: skipped, with the reason printed) where Slurm cannot start here: not root,
 # packages missing, or a daemon that does not come up.
 # Usage: test_slurm.sh FLUIDBED_BINARY
 set -uo pipefail
 fluidbed="$(realpath "$1")"
 py=/usr/bin/python3
+keep=0
 skip() { echo "SKIPPED: $*"; exit 77; }
-fail() { echo "FAILED: $*"; exit 1; }
+fail() { echo "FAILED: $*"; keep=1; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || skip "slurmd runs jobs as root here and this is not root"
 for p in munged mungekey slurmctld slurmd sbatch squeue scancel scontrol; do
@@ -26,19 +28,28 @@ for p in munged mungekey slurmctld slurmd sbatch squeue scancel scontrol; do
 done
 
 work="$(mktemp -d /tmp/fluidbed-slurm.XXXXXX)"
+daemons=()      # munged, slurmctld, slurmd: children of this script, in the foreground (-F, -D)
+verify_pid=""   # a verify in the background
 stop_all() {
-  [ -f "$work/slurmd.pid" ] && kill "$(cat "$work/slurmd.pid")" 2>/dev/null
-  [ -f "$work/slurmctld.pid" ] && kill "$(cat "$work/slurmctld.pid")" 2>/dev/null
-  munged --stop -S "$work/munge.socket" >/dev/null 2>&1
-  sleep 1
-  pkill -f "$work/slurm.conf" 2>/dev/null
-  rm -rf "$work"
+  [ -n "$verify_pid" ] && kill "$verify_pid" 2>/dev/null
+  if [ ${#daemons[@]} -gt 0 ]; then  # cancel every job and wait for the queue to empty
+    squeue -h -o %A 2>/dev/null | xargs -r scancel 2>/dev/null
+    for _ in $(seq 40); do [ -z "$(squeue -h -o %A 2>/dev/null)" ] && break; sleep 0.5; done
+    kill "${daemons[@]}" 2>/dev/null
+    wait "${daemons[@]}" 2>/dev/null
+  fi
+  pkill -f "$work/" 2>/dev/null  # anything left that runs from the work folder
+  if [ $keep -eq 1 ]; then echo "[slurm] kept for its logs: $work"; else rm -rf "$work"; fi
 }
 trap stop_all EXIT
+trap 'exit 143' TERM INT
 mkdir -p "$work/state" "$work/spool"
 mungekey -c -k "$work/munge.key" || skip "mungekey cannot create a key"
-munged --force -S "$work/munge.socket" --key-file="$work/munge.key" --log-file="$work/munged.log" \
-  --pid-file="$work/munged.pid" --seed-file="$work/munged.seed" || skip "munged does not start: $(tail -n 3 "$work/munged.log" 2>/dev/null)"
+munged -F --force -S "$work/munge.socket" --key-file="$work/munge.key" --log-file="$work/munged.log" \
+  --pid-file="$work/munged.pid" --seed-file="$work/munged.seed" >"$work/munged.out" 2>&1 &
+daemons+=($!)
+for _ in $(seq 20); do [ -S "$work/munge.socket" ] && break; sleep 0.25; done
+[ -S "$work/munge.socket" ] || skip "munged does not start: $(tail -n 3 "$work/munged.log" 2>/dev/null)"
 
 read -r port_ctld port_d < <($py -c '
 import socket
@@ -50,7 +61,7 @@ cpus="$(nproc)"
 cat > "$work/slurm.conf" <<CONF
 # A single-node Slurm for the fluidbed executor test (written by test_slurm.sh)
 ClusterName=fluidbedtest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -74,12 +85,16 @@ SlurmdLogFile=$work/slurmd.log
 ReturnToService=2
 MpiDefault=none
 MinJobAge=3600
-NodeName=$host CPUs=$cpus State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$work/slurm.conf"
-slurmctld -f "$SLURM_CONF" || skip "slurmctld does not start: $(tail -n 3 "$work/slurmctld.log" 2>/dev/null)"
-slurmd -f "$SLURM_CONF" || skip "slurmd does not start: $(tail -n 3 "$work/slurmd.log" 2>/dev/null)"
+slurmctld -D -f "$SLURM_CONF" >"$work/slurmctld.out" 2>&1 &
+daemons+=($!)
+sleep 1
+kill -0 "${daemons[1]}" 2>/dev/null || skip "slurmctld does not start: $(tail -n 3 "$work/slurmctld.log" "$work/slurmctld.out" 2>/dev/null)"
+slurmd -D -f "$SLURM_CONF" >"$work/slurmd.out" 2>&1 &
+daemons+=($!)
 for _ in $(seq 60); do
   sinfo -h -o %T 2>/dev/null | grep -q idle && break
   sleep 1
@@ -126,13 +141,14 @@ case_name=glass-column
 "$fluidbed" verify --suite quick --only $case_name --out "$work/q-slurm" --checkpoint-every 3 \
   --executor slurm --poll 1 >"$work/q-slurm-1.log" 2>&1 &
 verify_pid=$!
-ckpt="$work/q-slurm/cases/$case_name/checkpoint/checkpoint.json"
+ckpt="$work/q-slurm/cases/$case_name/case_state.json"  # written last, after the checkpoint
 for _ in $(seq 600); do [ -f "$ckpt" ] && break; sleep 0.5; done
 [ -f "$ckpt" ] || fail "no checkpoint of $case_name within 300 s"
 job="$($py -c 'import json,sys; print(json.load(open(sys.argv[1]))[0]["job"])' "$work/q-slurm/slurm/jobs.json")"
 scancel "${job}_0" || fail "scancel ${job}_0"
 wait $verify_pid
 rc=$?
+verify_pid=""
 [ $rc -eq 2 ] || fail "verify after the cancelled task exited $rc, not 2 (a case failed to run): $(tail -n 5 "$work/q-slurm-1.log")"
 grep -q "FAILED TO RUN (CANCELLED" "$work/q-slurm-1.log" || fail "the cancelled task is not reported as cancelled: $(grep finished "$work/q-slurm-1.log")"
 [ -f "$work/q-slurm/cases/$case_name/case.json" ] && fail "the cancelled case has a case.json"
@@ -149,9 +165,19 @@ same_records "$work/q-local/results.json" "$work/q-slurm/results.json" || fail "
 "$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --executor slurm --poll 1 \
   >"$work/q-adopt-1.log" 2>&1 &
 verify_pid=$!
-for _ in $(seq 600); do [ -f "$work/q-adopt/cases/$case_name/timeseries.csv" ] && break; sleep 0.5; done
+for _ in $(seq 600); do [ -s "$work/q-adopt/cases/$case_name/timeseries.csv" ] && break; sleep 0.5; done
+[ -s "$work/q-adopt/cases/$case_name/timeseries.csv" ] || fail "$case_name did not start within 300 s"
 kill -9 $verify_pid
 wait $verify_pid 2>/dev/null
+verify_pid=""
+if "$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --executor slurm \
+  --poll 1 >"$work/q-adopt-fresh.log" 2>&1; then
+  fail "a fresh run (no --resume) of a folder whose task still runs was not refused"
+fi
+grep -q "give --resume to adopt them" "$work/q-adopt-fresh.log" \
+  || fail "the refusal does not say why: $(tail -n 2 "$work/q-adopt-fresh.log")"
+[ -f "$work/q-adopt/cases/$case_name/case_state.json" ] || [ -f "$work/q-adopt/cases/$case_name/timeseries.csv" ] \
+  || fail "the refused run cleaned the running case's folder"
 "$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --resume --executor slurm \
   --poll 1 >"$work/q-adopt-2.log" 2>&1 || fail "resume after verify was killed: $(tail -n 5 "$work/q-adopt-2.log")"
 grep -q "(adopted, RUNNING)" "$work/q-adopt-2.log" || fail "the running task was not adopted: $(grep started "$work/q-adopt-2.log")"

@@ -155,7 +155,7 @@ TEST_CASE("a uniform dilute bed of few particles per cell is not bubbling: the n
       BubbleOptions no_floor;  // the detector before the floor, the speed bound and the chance level
       no_floor.noise_sigmas = 0;
       no_floor.jitter_cells = 4.0;
-      no_floor.max_rise_speed = 0.0;
+      no_floor.max_rise_speed = 0.0;  // (4 cells: the cap)
       no_floor.subtract_chance = false;
       if (seed == 1) CHECK(classify_regime(snaps, no_floor).bubbling);  // the old reading
     }

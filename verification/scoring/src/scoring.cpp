@@ -238,7 +238,8 @@ TrackCount track_bubbles(const std::vector<std::vector<Bubble>>& bubbles,
   for (std::size_t k = 0; k < bubbles.size(); ++k) {
     const auto& bs = bubbles[k];
     const double dt_snap = k > 0 ? t[k] - t[k - 1] : 0.0;
-    const double max_jump = o.jitter_cells + o.max_rise_speed * std::max(0.0, dt_snap) / dy;
+    const double max_jump = std::min(
+        o.max_jump_cells, o.jitter_cells + o.max_rise_speed * std::max(0.0, dt_snap) / dy);
     std::vector<char> used(bs.size(), 0);
     for (auto& tr : tracks) {
       if (!tr.open) continue;

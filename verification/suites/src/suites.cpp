@@ -1045,8 +1045,8 @@ json analyse_regime(const CaseSpec& spec, const Driven& d, const theory::Particl
                {"criterion", "bubbling if the tracks of >= 2-cell regions with eps > "
                              "min(eps_mean + 0.15, 0.8) and > median + 2 sigma (1.4826 MAD) "
                              "of the bed cells inside the bed that rise >= 3 cells over >= 3 "
-                             "snapshots (moving <= 1 cell + 0.15 m/s x the snapshot interval "
-                             "between snapshots) outnumber by >= 2 those found in reversed "
+                             "snapshots (moving <= 1 cell + 0.15 m/s x the snapshot interval, "
+                             "at most 4 cells, between snapshots) outnumber by >= 2 those found in reversed "
                              "time (chance_tracks: voids that sink); measured/theory "
                              "1 = bubbling, 0 = homogeneous"}};
   double bubbling = rg.bubbling ? 1.0 : 0.0;

@@ -120,8 +120,11 @@ struct BubbleOptions {
   /// 0.5 sqrt(g D) = 0.11 m/s. At 2 ms between snapshots on 0.3 mm cells the bound is 2 cells.
   /// A fixed 4 cells per snapshot (600 mm/s there) matched unrelated voids: the 12 mm/s paper
   /// bed with its snapshots in random order gave 24-34 "rising tracks", as many as in order.
+  /// The bound is capped at max_jump_cells (sparse snapshots: the water beds' 20-50 ms on
+  /// 0.6-0.8 mm cells would allow 6-10 cells).
   double jitter_cells = 1.0;
   double max_rise_speed = 0.15;  ///< [m/s]
+  double max_jump_cells = 4.0;
   /// A track counts as a rising bubble when it lives >= min_track_snapshots snapshots and its
   /// centroid rises by >= min_rise_cells cells.
   int min_track_snapshots = 3;

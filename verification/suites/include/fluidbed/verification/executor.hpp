@@ -35,20 +35,28 @@ struct TaskEnd {
 class Executor {
  public:
   virtual ~Executor() = default;
+  /// Called with the cases to run before their folders are cleaned for a fresh start: an
+  /// executor refuses here (std::invalid_argument) what it cannot start, e.g. Slurm tasks of an
+  /// earlier submission still queued or running in a run that is not --resume.
+  virtual void before_start(const std::vector<std::string>& /*case_names*/) {}
   /// Runs every task; on_start(name, id) when one starts or is submitted, on_end as each ends
   /// (in the order they end), on_tick about every poll while any runs. Returns when all ended.
   virtual void run(const std::vector<CaseTask>& tasks,
                    const std::function<void(const std::string&, const std::string&)>& on_start,
                    const std::function<void(const TaskEnd&)>& on_end,
                    const std::function<void()>& on_tick) = 0;
-  virtual std::string describe() const = 0;  ///< "2 at a time on this machine", "Slurm job 12"
+  virtual std::string describe() const = 0;  ///< "2 at a time on this machine", "Slurm job arrays"
+  virtual std::string name() const = 0;      ///< "local" or "slurm" (results.json "executor")
 };
 
-/// The local pool: `jobs` processes at a time, each with OMP_NUM_THREADS=1.
+/// The local pool: `jobs` processes at a time, each with OMP_NUM_THREADS=1, each running
+/// `program` (give /proc/self/exe: the running binary even if the file is rebuilt meanwhile).
 std::unique_ptr<Executor> local_executor(std::filesystem::path program, int jobs);
 
 struct SlurmOptions {
-  std::filesystem::path program;  ///< the fluidbed binary, as the compute nodes see it
+  /// The fluidbed binary; each submission runs a copy of it in out/slurm/ (the compute nodes
+  /// must see out/), so a resubmitted task resumes with the binary that wrote its checkpoint.
+  std::filesystem::path program;
   std::filesystem::path out;      ///< the suite's folder (state in out/slurm/)
   std::string job_name = "fluidbed";
   std::string partition;          ///< --partition; empty: the cluster's default
@@ -58,15 +66,22 @@ struct SlurmOptions {
   std::vector<std::string> sbatch_args;  ///< further sbatch arguments, as given
   int max_parallel = 0;           ///< tasks at once (--array=...%N); 0: no limit
   double poll_s = 10;             ///< seconds between squeue polls
+  /// --resume: adopt the tasks of earlier submissions still queued or running (with the same
+  /// arguments). Without it, such tasks are refused before anything is cleaned or submitted.
+  bool resume = false;
+  /// A task that has left the queue counts as ended when sacct or scontrol gives a final state;
+  /// with none after this long it ends as UNKNOWN. A COMPLETED task whose case.json is not yet
+  /// visible (a shared file system's attribute cache) is waited for as long.
+  double end_grace_s = 120;
 };
 
 /// Checks the options (the formats of --time and --mem, sbatch on PATH) and returns the
 /// executor; std::invalid_argument names the option, its value and what is allowed.
 std::unique_ptr<Executor> slurm_executor(const SlurmOptions& options);
 
-/// Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S (digits only).
+/// Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S (digits only), UNLIMITED, INFINITE.
 bool valid_slurm_time(const std::string& s);
-/// A memory size: digits with an optional K, M, G or T.
+/// A memory size: digits with an optional K, M, G or T (either case).
 bool valid_slurm_mem(const std::string& s);
 
 }  // namespace fluidbed::verification
