@@ -529,6 +529,7 @@ std::vector<CaseSpec> rain_down_study_cases() {
     double width;
     int count, nx, ny;
     std::vector<std::string> extra;
+    double height = 0.006;  ///< box height [m]; the plug's thickness follows count / width
   };
   const std::vector<Group> groups{
       {"w10", 0.7e-3, 315, 3, 20, {}},          // 10 d
@@ -541,6 +542,9 @@ std::vector<CaseSpec> rain_down_study_cases() {
       {"w71-kernel", 5e-3, 2250, 25, 20, {"fluid.voidage_method=kernel"}},
       // The cause of the width effect: wall friction holding a narrow plug (Janssen).
       {"w30-frictionless-walls", 2.1e-3, 945, 10, 20, {"dem.friction_pw=0"}},
+      // The plug's thickness (the paper suite's reduction: 2.1 mm against the 10000-particle
+      // bed of Table 2): twice the particles in a box twice as tall, the same cells.
+      {"w71-thick2", 5e-3, 4500, 25, 40, {}, 0.012},
   };
   std::vector<CaseSpec> v;
   for (const auto& g : groups)
@@ -550,10 +554,11 @@ std::vector<CaseSpec> rain_down_study_cases() {
       c.fit_group = "study-" + g.name;
       c.sets = cat({short_fall,
                     {"particles.count=" + std::to_string(g.count), "box.width=" + str(g.width),
-                     "box.height=0.006", "fluid.nx=" + std::to_string(g.nx),
+                     "box.height=" + str(g.height), "fluid.nx=" + std::to_string(g.nx),
                      "fluid.ny=" + std::to_string(g.ny)},
                     g.extra});
       c.doc = "rain-down study " + g.name + " at " + str(f) + " u_mf";
+      c.duration *= g.height / 0.006;  // a thicker plug takes as much longer to rain down
       v.push_back(c);
     }
   return v;
