@@ -28,6 +28,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <thread>
@@ -124,13 +125,22 @@ std::vector<std::string> case_args(const VerifyOptions& o, const std::string& na
 }
 
 /// DIR/theory/<scene>.json: the PBM of each scene the runs used, on the runs' closure, at the
-/// mean packed voidage of that scene's runs, with its curves (the report's theory lines).
-void write_theory(const fs::path& out, const json& runs, const std::string& closure) {
+/// mean packed voidage of that scene's runs, with its curves (the report's theory lines). Where
+/// a scene has steady-bed (regime) runs, only theirs: the beds of Figs. 1 and 3, not a
+/// rain-down's plug or a 1D column packed otherwise (records use their own run's eps0).
+void write_theory(const fs::path& out, const json& runs, const std::string& closure,
+                  const std::set<std::string>& regime_cases) {
   constexpr int curve_points = 200;
   std::map<std::string, std::pair<double, int>> eps0;  // scene -> (sum, count)
   std::map<std::string, std::string> closures;
+  std::set<std::string> scenes_with_regime;
+  for (const auto& [name, run] : runs.items())
+    if (regime_cases.count(name) && run.contains("scene"))
+      scenes_with_regime.insert(run.at("scene").get<std::string>());
   for (const auto& [name, run] : runs.items()) {
     if (!run.contains("scene") || !run.contains("eps0")) continue;
+    if (scenes_with_regime.count(run.at("scene").get<std::string>()) && !regime_cases.count(name))
+      continue;
     auto& e = eps0[run.at("scene").get<std::string>()];
     e.first += run.at("eps0").get<double>();
     ++e.second;
@@ -145,7 +155,9 @@ void write_theory(const fs::path& out, const json& runs, const std::string& clos
                          closure.empty() ? closures[scene_name] : closure, e.first / e.second,
                          curve_points);
     j["eps0_source"] = "mean packed voidage of the " + std::to_string(e.second) +
-                       " runs of this scene in the suite";
+                       (scenes_with_regime.count(scene_name) ? " steady-bed (regime) runs"
+                                                             : " runs") +
+                       " of this scene in the suite";
     std::ofstream(out / "theory" / (scene_name + ".json")) << j.dump(2) << '\n';
   }
 }
@@ -338,7 +350,10 @@ int run_suite(const VerifyOptions& o) {
     case_jsons.push_back(j);
   }
   for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
-  write_theory(out, runs, o.closure);
+  std::set<std::string> regime_cases;
+  for (const auto& c : cases)
+    if (c.kind == v::Kind::regime) regime_cases.insert(c.name);
+  write_theory(out, runs, o.closure, regime_cases);
   // A regression (an expected pass that fails, a scatter-limited record or an expected failure
   // off its range) is an error; an expected failure that now passes is an improvement,
   // reported so that its expectation can be updated.
