@@ -162,11 +162,12 @@ same_records "$work/q-local/results.json" "$work/q-slurm/results.json" || fail "
 
 # 3. verify itself stopped (killed) while its task runs: --resume adopts the running task
 #    instead of submitting it again, and gathers its records.
-"$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --executor slurm --poll 1 \
+"$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --checkpoint-every 3 --executor slurm --poll 1 \
   >"$work/q-adopt-1.log" 2>&1 &
 verify_pid=$!
-for _ in $(seq 600); do [ -s "$work/q-adopt/cases/$case_name/timeseries.csv" ] && break; sleep 0.5; done
-[ -s "$work/q-adopt/cases/$case_name/timeseries.csv" ] || fail "$case_name did not start within 300 s"
+packed="$work/q-adopt/cases/$case_name/packed.ckpt"  # the packed bed: a fresh run's cleaning deletes it
+for _ in $(seq 600); do [ -s "$packed" ] && [ -s "$work/q-adopt/cases/$case_name/timeseries.csv" ] && break; sleep 0.5; done
+[ -s "$packed" ] || fail "$case_name did not pack within 300 s"
 kill -9 $verify_pid
 wait $verify_pid 2>/dev/null
 verify_pid=""
@@ -174,11 +175,10 @@ if "$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --ex
   --poll 1 >"$work/q-adopt-fresh.log" 2>&1; then
   fail "a fresh run (no --resume) of a folder whose task still runs was not refused"
 fi
-grep -q "give --resume to adopt them" "$work/q-adopt-fresh.log" \
-  || fail "the refusal does not say why: $(tail -n 2 "$work/q-adopt-fresh.log")"
-[ -f "$work/q-adopt/cases/$case_name/case_state.json" ] || [ -f "$work/q-adopt/cases/$case_name/timeseries.csv" ] \
-  || fail "the refused run cleaned the running case's folder"
-"$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --resume --executor slurm \
+grep -q "$case_name (task .*RUNNING).*give --resume to adopt them" "$work/q-adopt-fresh.log" \
+  || fail "the refusal does not name the live task and --resume: $(tail -n 2 "$work/q-adopt-fresh.log")"
+[ -s "$packed" ] || fail "the refused run cleaned the running case's folder (its packed bed is gone)"
+"$fluidbed" verify --suite quick --only $case_name --out "$work/q-adopt" --checkpoint-every 3 --resume --executor slurm \
   --poll 1 >"$work/q-adopt-2.log" 2>&1 || fail "resume after verify was killed: $(tail -n 5 "$work/q-adopt-2.log")"
 grep -q "(adopted, RUNNING)" "$work/q-adopt-2.log" || fail "the running task was not adopted: $(grep started "$work/q-adopt-2.log")"
 submissions="$($py -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$work/q-adopt/slurm/jobs.json")"

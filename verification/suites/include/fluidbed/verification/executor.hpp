@@ -55,7 +55,8 @@ std::unique_ptr<Executor> local_executor(std::filesystem::path program, int jobs
 
 struct SlurmOptions {
   /// The fluidbed binary; each submission runs a copy of it in out/slurm/ (the compute nodes
-  /// must see out/), so a resubmitted task resumes with the binary that wrote its checkpoint.
+  /// must see out/), so a rebuild while an array runs changes nothing. A resubmission runs a
+  /// copy of the binary that resubmits.
   std::filesystem::path program;
   std::filesystem::path out;      ///< the suite's folder (state in out/slurm/)
   std::string job_name = "fluidbed";
