@@ -442,7 +442,8 @@ std::vector<CaseSpec> paper_cases() {
   // the stability check's bed bound omega*dt 1.63 against the limit 1.94), then 43 ns per
   // particle-step coupled (fluid 26 %: the fluid step stays at 0.2 tau_p = 9.5e-5 s, now 19 DEM
   // steps), 130 s of wall per simulated s: about 30-35 min per velocity and 65 min per step,
-  // 4.3 h of core time for the six (2.2 h on two cores).
+  // 4.3 h of core time for the six (2.2 h on two cores). The whole runs of 0.9 and 1.2 mm/s
+  // measured 52-78 min of one core each (63-95 ns per particle-step; the gold README).
   for (double U : {0.9e-3, 1.2e-3, 1.5e-3, 4.0e-3}) {
     CaseSpec c;
     c.name = "paper-water-" + str(U * 1e3);
