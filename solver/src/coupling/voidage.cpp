@@ -1,5 +1,6 @@
 #include "fluidbed/solver/coupling/voidage.hpp"
 #include "fluidbed/solver/parallel.hpp"
+#include "../target_clones.hpp"
 
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/range_error.hpp"
@@ -82,6 +83,20 @@ double sphere_quadrant_volume(double R, double a, double b) {
   return quadrant_first(R, a, b);
 }
 
+namespace {
+
+// sphere_quadrant_volume with its cheap cases inline (a face beyond the sphere: zero or a
+// segment), the same branches in the same order, so the same bits; the weights of a sphere
+// inside one cell, or cut by one face, never call the closed form.
+[[gnu::always_inline]] inline double quadrant_volume_inline(double R, double a, double b) {
+  if (a >= R || b >= R) return 0.0;
+  if (a <= -R) return segment_above(R, b);
+  if (b <= -R) return segment_above(R, a);
+  return sphere_quadrant_volume(R, a, b);
+}
+
+}  // namespace
+
 double sphere_box_volume(double R, double x0, double x1, double y0, double y1) {
   if (!(x1 > x0) || !(y1 > y0)) return 0.0;
   // Inclusion-exclusion over the quadrant volumes Q(a, b) = |sphere and x > a and y > b|.
@@ -114,8 +129,20 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   // Every slot is written below (the unused ones as cell 0, weight 0): no clearing pass.
   cell_.resize(n * slots_);
   weight_.resize(n * slots_);
+  // Blocks of particles, each in an instruction-set clone (the weights of a particle depend on
+  // it alone, so neither the blocks nor the threads change a bit).
+  constexpr std::size_t block = 256;
+  const std::size_t n_blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t b = 0; b < n_blocks; ++b)
+    weights_block(b * block, std::min(n, (b + 1) * block), x, y, radius);
+}
+
+FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
+                                                std::span<const double> x,
+                                                std::span<const double> y,
+                                                std::span<const double> radius) {
+  for (std::size_t i = i0; i < i1; ++i) {
     if (method_ == VoidageMethod::exact)
       exact_weights(i, x[i], y[i], radius[i]);
     else
@@ -123,7 +150,8 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   }
 }
 
-void CellWeights::exact_weights(std::size_t i, double xi, double yi, double R) {
+[[gnu::always_inline]] inline void CellWeights::exact_weights(std::size_t i, double xi, double yi,
+                                                             double R) {
   const double dx = grid_.dx(), dy = grid_.dy();
   const int i_lo = static_cast<int>(std::floor((xi - R) / dx));
   const int j_lo = std::max(0, static_cast<int>(std::floor((yi - R) / dy)));
@@ -171,7 +199,7 @@ void CellWeights::exact_weights(std::size_t i, double xi, double yi, double R) {
   }
   const int q_stride = n_rows + 1;
   for (int c = 0; c <= n_cols; ++c)
-    for (int r = 0; r <= n_rows; ++r) q[c * q_stride + r] = sphere_quadrant_volume(R, xs[c], ys[r]);
+    for (int r = 0; r <= n_rows; ++r) q[c * q_stride + r] = quadrant_volume_inline(R, xs[c], ys[r]);
 
   std::size_t k = 0;
   double total = 0.0;
@@ -198,7 +226,8 @@ void CellWeights::exact_weights(std::size_t i, double xi, double yi, double R) {
   for (std::size_t s = 0; s < k; ++s) weight_[base + s] *= inv_total;
 }
 
-void CellWeights::kernel_weights(std::size_t i, double xi, double yi) {
+[[gnu::always_inline]] inline void CellWeights::kernel_weights(std::size_t i, double xi,
+                                                              double yi) {
   static_assert(kernel_slots == 4, "the hat below writes 2 x 2 weights");
   // Linear hat around cell centres: fractional centre index s = x/h - 1/2.
   const auto hat = [](double pos, double h, int n, bool periodic, std::array<int, 2>& idx,

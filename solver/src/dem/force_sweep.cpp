@@ -4,16 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-// Instruction-set clones of the pair stage, chosen once at load time by the CPU (GCC's
-// target_clones: an ifunc resolver). A portable build thus runs AVX-512 or AVX2 code where the
-// CPU has it. The file is compiled with -ffp-contract=off (solver/CMakeLists.txt): no clone
-// fuses a multiply and an add, so every clone computes the same IEEE operations.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(FLUIDBED_NO_TARGET_CLONES)
-#define FLUIDBED_PAIR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define FLUIDBED_PAIR_CLONES
-#endif
+// The pair stage runs in instruction-set clones (target_clones.hpp).
+#include "../target_clones.hpp"
 
 namespace fluidbed::dem::sweep {
 
@@ -144,7 +136,7 @@ template <bool Periodic, bool OneSpecies>
 
 // One clone set per combination, chosen once per sweep (evaluate_pairs).
 #define FLUIDBED_PLANAR_PAIRS(name, P, O, U, C)                                              \
-  FLUIDBED_PAIR_CLONES int name(const Data& d, std::int32_t a, std::int32_t b, double* ox,     \
+  FLUIDBED_CLONES int name(const Data& d, std::int32_t a, std::int32_t b, double* ox,     \
                                 double* oy, double* om, std::int32_t base) {                 \
     return planar_pairs_body<P, O, U, C>(d, a, b, ox, oy, om, base);                        \
   }
@@ -396,8 +388,7 @@ void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double
 }
 
 const char* pair_kernel_isa() {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(FLUIDBED_NO_TARGET_CLONES)
+#if FLUIDBED_HAVE_CLONES
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f")) return "avx512f";
   if (__builtin_cpu_supports("avx2")) return "avx2";

@@ -102,6 +102,8 @@ class CellWeights {
   std::size_t slots() const { return slots_; }
 
  private:
+  void weights_block(std::size_t i0, std::size_t i1, std::span<const double> x,
+                     std::span<const double> y, std::span<const double> radius);
   void exact_weights(std::size_t i, double xi, double yi, double R);
   void kernel_weights(std::size_t i, double xi, double yi);
 
