@@ -428,6 +428,12 @@ std::vector<CaseSpec> quick_cases() {
 
 // ------------------------------------------------------------------------------ paper suite
 
+/// The paper's rain-down (Table 2's bed as the plug): the inlet's drop after the packing flow
+/// [s], and the longest run [s] (the quick plug's 0.4 s after its drop scaled by the plug's
+/// thickness, 4.4x, after this drop).
+constexpr double paper_rain_down_t_drop = 0.4;
+constexpr double paper_rain_down_duration = 2.5;
+
 std::vector<CaseSpec> paper_cases() {
   std::vector<CaseSpec> v;
   // Water (Table 1, 15000 particles, 36 x 100 cells): the paper's bed and cells, with one
@@ -491,15 +497,24 @@ std::vector<CaseSpec> paper_cases() {
     c.sample_interval = 2e-3;
     v.push_back(c);
   }
-  // Fig. 5: the rain-down at the paper's width and cells (rain_down_case: 5 mm with side
-  // walls, 0.2 x 0.3 mm cells; 2250 particles in a 6 mm box, the plug 2.1 mm thick instead of
-  // the 10000-particle, 3 cm bed of Table 2), at five velocities, 1.15 to 1.75 u_mf of the
-  // measured plug, to the quick suite's four.
+  // Fig. 5: the rain-down as the paper ran it, Table 2's bed as the plug (the scene itself:
+  // 10000 particles, 5 mm with side walls, 3 cm tall, 25 x 100 cells of 0.2 x 0.3 mm), at five
+  // velocities, 1.15 to 1.75 u_mf of the measured plug, to the quick suite's four. The quick
+  // suite's thin plug (2250 particles, 2.1 mm, in a 6 mm box) is not a harmless reduction: the
+  // rain-down study's w71-thick2 (the plug doubled) moved the intercept by 17 % of u_D (the
+  // record's tolerance is 10 %). The 0.2 m/s packing flow lifts the bed as a slug that reaches
+  // the grid by 0.11 s, but the particles its lower edge sheds on the way rise at about
+  // U_pack - u_t = 0.07 m/s across some 2 cm of box: at 0.15 s the plug held 7779 of the 10000
+  // (a pilot run, since stopped), so the inlet drops at 0.4 s; a run stops once its plug has
+  // gone.
   for (double f : {1.15, 1.3, 1.45, 1.6, 1.75}) {
     CaseSpec c = rain_down_case(f);
     c.name = "paper-rain-down-" + str(f);
-    c.doc = "Fig. 5: rain-down at " + str(f) + " u_mf, the paper's width and cells";
+    c.doc = "Fig. 5: rain-down at " + str(f) + " u_mf, Table 2's bed as the plug";
     c.fit_group = "paper-rain-down";
+    c.sets = short_fall;
+    c.t_drop = paper_rain_down_t_drop;
+    c.duration = paper_rain_down_duration;
     v.push_back(c);
   }
   // curve-glass-slow and curve-alumina-slow: the quick suite's fluidization curves with every
@@ -677,13 +692,18 @@ json schedule_json(const CaseSpec& c) {
   return json{{"t_step", c.t_step},
               {"duration", c.duration},
               {"snapshot_from", c.snapshot_from},
-              {"hold_down", c.hold_down}};
+              {"hold_down", c.hold_down},
+              {"t_drop", c.t_drop}};
 }
 CaseSpec with_schedule(CaseSpec c, const json& j) {
   c.t_step = j.at("t_step").get<double>();
   c.duration = j.at("duration").get<double>();
   c.snapshot_from = j.at("snapshot_from").get<double>();
   c.hold_down = j.at("hold_down").get<double>();
+  // A case stored before the schedule held the drop time gets the spec's (the paper gold's
+  // thin-plug rain-downs, which dropped at 0.06 s, had it added to their case.json: the gold
+  // README).
+  if (j.contains("t_drop")) c.t_drop = j.at("t_drop").get<double>();
   return c;
 }
 
@@ -717,6 +737,8 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
       d.inlet_after_event = old.at("extra").at("U").get<double>();
     // The schedule the run had (a folder from before timed schedules: the spec's own).
     if (old.contains("schedule")) d.spec = with_schedule(spec_in, old.at("schedule"));
+    // ... and its description: a case stored before its spec changed says what it ran.
+    if (old.contains("doc")) d.spec.doc = old.at("doc").get<std::string>();
     return d;
   }
   scene::Scene s = build_scene(spec_in, o.closure);
