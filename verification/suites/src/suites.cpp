@@ -428,11 +428,12 @@ std::vector<CaseSpec> quick_cases() {
 
 // ------------------------------------------------------------------------------ paper suite
 
-/// The paper's rain-down (Table 2's bed as the plug): the inlet's drop after the packing flow
+/// The paper's rain-down (Table 2's bed as the plug): the packing flow [m/s], the inlet's drop
 /// [s], and the longest run [s] (the quick plug's 0.4 s after its drop scaled by the plug's
 /// thickness, 4.4x, after this drop).
-constexpr double paper_rain_down_t_drop = 0.4;
-constexpr double paper_rain_down_duration = 2.5;
+constexpr double paper_rain_down_U_pack = 0.5;
+constexpr double paper_rain_down_t_drop = 0.15;
+constexpr double paper_rain_down_duration = 2.0;
 
 std::vector<CaseSpec> paper_cases() {
   std::vector<CaseSpec> v;
@@ -502,17 +503,19 @@ std::vector<CaseSpec> paper_cases() {
   // velocities, 1.15 to 1.75 u_mf of the measured plug, to the quick suite's four. The quick
   // suite's thin plug (2250 particles, 2.1 mm, in a 6 mm box) is not a harmless reduction: the
   // rain-down study's w71-thick2 (the plug doubled) moved the intercept by 17 % of u_D (the
-  // record's tolerance is 10 %). The 0.2 m/s packing flow lifts the bed as a slug that reaches
-  // the grid by 0.11 s, but the particles its lower edge sheds on the way rise at about
-  // U_pack - u_t = 0.07 m/s across some 2 cm of box: at 0.15 s the plug held 7779 of the 10000
-  // (a pilot run, since stopped), so the inlet drops at 0.4 s; a run stops once its plug has
-  // gone.
+  // record's tolerance is 10 %). The plug is packed against the grid by 0.5 m/s ("a very high
+  // inlet velocity", spec README item 9; about 4 u_t) for 0.15 s: at the quick plug's 0.2 m/s
+  // the bed rose as a slug but the particles it shed rose at about U - u_t = 0.07 m/s across
+  // some 2 cm, and at 0.4 s the plug held 8245 of the 10000 (a pilot run, since stopped); at
+  // 0.5 m/s it held 9573 at 0.05 s and 9900 at 0.12 s (another pilot). A run stops once its
+  // plug has gone.
   for (double f : {1.15, 1.3, 1.45, 1.6, 1.75}) {
     CaseSpec c = rain_down_case(f);
     c.name = "paper-rain-down-" + str(f);
     c.doc = "Fig. 5: rain-down at " + str(f) + " u_mf, Table 2's bed as the plug";
     c.fit_group = "paper-rain-down";
     c.sets = short_fall;
+    c.U_pack = paper_rain_down_U_pack;
     c.t_drop = paper_rain_down_t_drop;
     c.duration = paper_rain_down_duration;
     v.push_back(c);
