@@ -142,12 +142,10 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
                                                 std::span<const double> x,
                                                 std::span<const double> y,
                                                 std::span<const double> radius) {
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (method_ == VoidageMethod::exact)
-      exact_weights(i, x[i], y[i], radius[i]);
-    else
-      kernel_weights(i, x[i], y[i]);
-  }
+  if (method_ == VoidageMethod::exact)  // the method once per block, not per particle
+    for (std::size_t i = i0; i < i1; ++i) exact_weights(i, x[i], y[i], radius[i]);
+  else
+    for (std::size_t i = i0; i < i1; ++i) kernel_weights(i, x[i], y[i]);
 }
 
 [[gnu::always_inline]] inline void CellWeights::exact_weights(std::size_t i, double xi, double yi,
