@@ -5,7 +5,7 @@
 # ports, state under a temporary folder), then:
 #   1. runs extremes cases through `verify --executor slurm` and locally: the records must be
 #      equal (measured, theory, pass; wall times aside);
-#   2. runs quick's glass-column through Slurm with checkpoints every 3 s, cancels its task
+#   2. runs quick's alumina-2d-5.0 through Slurm with checkpoints every 3 s, cancels its task
 #      (scancel) once a checkpoint is written: verify must report it failed to run (exit 2);
 #      `verify --resume --executor slurm` resubmits it, the task resumes from the checkpoint, and
 #      its records must equal those of the same case run locally without a stop;
@@ -135,7 +135,7 @@ grep -q "Slurm task" "$work/ex-slurm.log" || fail "the slurm run did not go thro
 same_records "$work/ex-local/results.json" "$work/ex-slurm/results.json" || fail "extremes: slurm and local records differ"
 
 # 2. A task cancelled mid-run, recovered by --resume from its checkpoint.
-case_name=glass-column
+case_name=alumina-2d-5.0
 "$fluidbed" verify --suite quick --only $case_name --out "$work/q-local" --jobs 1 >"$work/q-local.log" 2>&1 \
   || fail "local $case_name run: $(tail -n 5 "$work/q-local.log")"
 "$fluidbed" verify --suite quick --only $case_name --out "$work/q-slurm" --checkpoint-every 3 \

@@ -6,7 +6,9 @@ catch_discover_tests(verify_tests TEST_PREFIX "verify:")
 add_test(NAME "verify:quick-suite"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_quick_suite.py
                  $<TARGET_FILE:fluidbed> ${CMAKE_BINARY_DIR}/verify-quick)
-set_tests_properties("verify:quick-suite" PROPERTIES TIMEOUT 1500)
+# COST: the longest tests start first (a fresh clone has no CTestCostData.txt to order by), so
+# the 2-core run does not end on one of them alone.
+set_tests_properties("verify:quick-suite" PROPERTIES TIMEOUT 1500 COST 1000)
 
 # The trade study's table (error against the finest run of each knob) on synthetic case files.
 add_executable(verify_studies_tests main.cpp test_trade_table.cpp test_suite_resume.cpp

@@ -3,9 +3,11 @@
 // checkpoint, CoupledRun::save_checkpoint). Tolerance zero: the files are compared byte for
 // byte and the measured values with ==.
 //
-// The case is the quick suite's curve-glass (the 1D water column), its levels held 0.06 s so
-// that it runs in seconds. Its inlet levels are set from the packed bed by the run
-// (DriveHooks::inlet_from_bed): the resume takes them from the checkpoint, not again.
+// The case is the quick suite's curve-glass (the 1D water column), its rising levels held
+// 0.06 s and its falling ones timed to the bed with fill_margin 0.1 (timed_curve: about 0.2 s
+// where the suite's 1.25 gives 2.4 s), so that it runs in seconds, about 1.2 s simulated. Its
+// inlet levels are set from the packed bed by the run (DriveHooks::inlet_from_bed) and its
+// schedule is timed to that bed: the resume takes both from the checkpoint, not again.
 #include "fluidbed/verification/suites.hpp"
 
 #include <catch2/catch.hpp>
@@ -35,7 +37,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-void check_resume(const v::CaseSpec& spec, double stop_at) {
+json check_resume(const v::CaseSpec& spec, double stop_at) {
   const fs::path base = fs::temp_directory_path() / ("fluidbed-suite-resume-" + spec.name);
   fs::remove_all(base);
   v::CaseOptions o;
@@ -47,6 +49,7 @@ void check_resume(const v::CaseSpec& spec, double stop_at) {
   REQUIRE(fs::exists(base / "resumed" / "checkpoint" / "run.ckpt"));
   const json resumed = v::run_case(spec, (base / "resumed").string(), o);
   CHECK(resumed.at("run").at("resumed_from").get<double>() >= stop_at - 1e-9);
+  CHECK(resumed.at("schedule") == whole.at("schedule"));
   CHECK(slurp(base / "whole" / "timeseries.csv") == slurp(base / "resumed" / "timeseries.csv"));
   CHECK(slurp(base / "whole" / "fields.csv") == slurp(base / "resumed" / "fields.csv"));
   const auto& a = whole.at("records");
@@ -58,6 +61,7 @@ void check_resume(const v::CaseSpec& spec, double stop_at) {
     CHECK(a[k].at("measured") == b[k].at("measured"));
   }
   // the folders stay (in the temporary directory, replaced by the next run) to look at
+  return whole;
 }
 
 }  // namespace
@@ -67,7 +71,13 @@ TEST_CASE("suite resume: curve-glass stopped in its third level is bitwise the w
   auto spec = quick_case("curve-glass");
   spec.hold = 0.06;
   spec.hold_down = 0.06;
+  spec.fill_margin = 0.1;  // the suite's 1.25 times the falling levels to 2.4 s (a 10 s run)
   spec.duration = spec.hold * double(spec.curve_up.size()) +
                   spec.hold_down * double(spec.curve_down.size());
-  check_resume(spec, 0.15);
+  const json whole = check_resume(spec, 0.15);  // 0.15 s: in the third rising level
+  // The timed path ran: the falling levels were lengthened from the bed (not the spec's 0.06),
+  // yet the run stays short.
+  const double hold_down = whole.at("schedule").at("hold_down").get<double>();
+  CHECK(hold_down > spec.hold_down);
+  CHECK(whole.at("schedule").at("duration").get<double>() < 2.0);
 }
