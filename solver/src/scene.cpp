@@ -233,18 +233,6 @@ const char* type_name(Type t) {
   return "";
 }
 
-std::string range_text(const Param& p) {
-  if (p.type == Type::boolean) return "true, false";
-  if (p.type == Type::text) {
-    if (p.choices.empty()) return "any text";
-    std::string s;
-    for (const auto& c : p.choices) s += (s.empty() ? "" : ", ") + c;
-    return s;
-  }
-  return std::string(p.min_inclusive ? "[" : "(") + fmt(p.min) + ", " + fmt(p.max) +
-         (p.max_inclusive ? "]" : ")");
-}
-
 std::string exact(double x) { return theory::format_exact(x); }
 
 std::string value_text(const Value& v) {
@@ -257,6 +245,22 @@ std::string value_text(const Value& v) {
   return s + "]";
 }
 
+std::filesystem::path scene_dir() { return FLUIDBED_SCENE_DIR; }
+
+}  // namespace
+
+std::string range_text(const Param& p) {
+  if (p.type == Type::boolean) return "true, false";
+  if (p.type == Type::text) {
+    if (p.choices.empty()) return "any text";
+    std::string s;
+    for (const auto& c : p.choices) s += (s.empty() ? "" : ", ") + c;
+    return s;
+  }
+  return std::string(p.min_inclusive ? "[" : "(") + fmt(p.min) + ", " + fmt(p.max) +
+         (p.max_inclusive ? "]" : ")");
+}
+
 void check_number(const Param& p, double x, const std::string& source) {
   const bool lo = p.min_inclusive ? x >= p.min : x > p.min;
   const bool hi = p.max_inclusive ? x <= p.max : x < p.max;
@@ -267,9 +271,18 @@ void check_number(const Param& p, double x, const std::string& source) {
     throw std::invalid_argument(source + ": " + p.key + " = " + fmt(x) + " must be an integer");
 }
 
-std::filesystem::path scene_dir() { return FLUIDBED_SCENE_DIR; }
-
-}  // namespace
+double parse_number(const std::string& text, const std::string& source) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty())
+    throw std::invalid_argument(source + ": '" + text + "' is not a number");
+  return x;
+}
 
 std::string dem_scene_key(std::string_view spec_key) {
   // Gravity acts on the fluid (hydrostatics), the buoyancy during packing, the diagnostics and
@@ -455,18 +468,7 @@ void Scene::set(std::string_view assignment) {
   };
   const Param& p = param(key);
   const std::string source = "--set " + key;
-  auto parse_double = [&](const std::string& s) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || s.empty())
-      throw std::invalid_argument(source + ": '" + s + "' is not a number");
-    return x;
-  };
+  auto parse_double = [&](const std::string& s) { return parse_number(s, source); };
   switch (p.type) {
     case Type::number:
     case Type::integer: set_value(key, parse_double(raw), source); break;

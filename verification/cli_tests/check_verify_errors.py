@@ -46,7 +46,7 @@ def main():
     expect_error("case-key", rd + ["--set", "case.U_packing=0.3"],
                  "unknown case parameter 'U_packing'", "case.U_pack, case.t_drop")
     expect_error("case-range", rd + ["--set", "case.U_pack=-0.3"],
-                 "case.U_pack = '-0.3' is outside its allowed range [0.0001, 10] m/s")
+                 "case.U_pack = -0.3 m/s is outside the allowed range [0.0001, 10]")
     expect_error("case-drop", rd + ["--set", "case.t_drop=5"],
                  "the drop must come before the case's end, run.duration = 2 s")
     expect_error("case-applies", ["--suite", "paper", "--only", "paper-water-0.9", "--set",

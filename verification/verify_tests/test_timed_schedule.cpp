@@ -141,9 +141,10 @@ TEST_CASE("case parameters: --set case.U_pack and case.t_drop set a plug case's 
   bad.sets = {"case.U_pak=0.3"};
   CHECK_THROWS_AS(v::with_case_sets(bad), std::invalid_argument);
   bad.sets = {"case.U_pack=20"};
-  CHECK_THROWS_WITH(v::with_case_sets(bad), Catch::Contains("[0.0001, 10] m/s"));
+  CHECK_THROWS_WITH(v::with_case_sets(bad),
+                    Catch::Contains("case.U_pack = 20 m/s is outside the allowed range [0.0001, 10]"));
   bad.sets = {"case.U_pack=0.3x"};
-  CHECK_THROWS_AS(v::with_case_sets(bad), std::invalid_argument);
+  CHECK_THROWS_WITH(v::with_case_sets(bad), Catch::Contains("'0.3x' is not a number"));
   v::CaseSpec column = regime(5e-3);
   column.name = "a-regime";
   column.sets = {"case.t_drop=0.1"};

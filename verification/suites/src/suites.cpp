@@ -1630,18 +1630,12 @@ CaseSpec with_case_sets(const CaseSpec& spec) {
       throw std::invalid_argument("--set " + a + ": unknown case parameter '" + key +
                                   "'; declared: " + names);
     }
-    const std::string range = "[" + str(it->lo) + ", " + str(it->hi) + "] " + it->unit;
-    const std::string text = eq == std::string::npos ? "" : a.substr(eq + 1);
-    double v = std::numeric_limits<double>::quiet_NaN();
-    try {
-      std::size_t used = 0;
-      v = std::stod(text, &used);
-      if (used != text.size()) v = std::numeric_limits<double>::quiet_NaN();
-    } catch (const std::exception&) {
-    }
-    if (!(v >= it->lo && v <= it->hi))
-      throw std::invalid_argument("--set " + a + ": case." + key + " = '" + text +
-                                  "' is outside its allowed range " + range + " (" + it->doc + ")");
+    // Declared and checked as a scene key is (scene::check_number), with its own name.
+    scene::Param p{"case." + key, scene::Type::number, it->unit, 0.0, it->lo, it->hi};
+    p.doc = it->doc;
+    const std::string source = "--set " + a;
+    const double v = scene::parse_number(eq == std::string::npos ? "" : a.substr(eq + 1), source);
+    scene::check_number(p, v, source);
     if (!it->applies(spec))
       throw std::invalid_argument("--set " + a + ": case " + spec.name + " has no case." + key +
                                   "; it applies to " + it->applies_to);

@@ -113,6 +113,16 @@ struct Param {
 /// buoyancy, the diagnostics and the PBM as well as on the DEM).
 std::string dem_scene_key(std::string_view spec_key);
 
+/// A parameter's allowed values as the errors and the scene reference write them: "[a, b]" or
+/// "(a, b]" for a number, the choices of a text, "true, false".
+std::string range_text(const Param& p);
+/// Throws std::invalid_argument "SOURCE: KEY = X UNIT is outside the allowed range RANGE" where x
+/// is not finite or off p's range, and "... must be an integer" for an integer parameter.
+void check_number(const Param& p, double x, const std::string& source);
+/// The number a text spells ("0.3", "1e-4", all of it), else std::invalid_argument
+/// "SOURCE: 'TEXT' is not a number".
+double parse_number(const std::string& text, const std::string& source);
+
 /// The declaration table, in reference order.
 const std::vector<Param>& params();
 const Param& param(std::string_view key);  ///< throws on an unknown key, listing its section
