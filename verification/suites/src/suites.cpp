@@ -444,6 +444,21 @@ constexpr double paper_rain_down_duration = 2.0;
 /// Why the paper-plug rain-downs slow (the gold's probes/rain-down-plug-profile, graded_plug.py):
 /// the 0.5 m/s packing grades the plug, and the front erodes each layer at the thin plug's
 /// speed for that layer's own U/u_mf(eps).
+/// Why the paper bed's surface falls slowly after the step to 0.9 mm/s (the gold README's
+/// probes paper-water-step-0.9-fluid-nx1 and step-0.9-1d-column-paper-height).
+const std::string& paper_tall_fall_cause() {
+  static const std::string cause =
+      "the bed's height: 1D periodic columns (2 mm wide, no side walls, a 1D fluid, 0.8 mm "
+      "cells) of the paper's height (36.7 mm, 1667 particles) fall at -0.257, -0.267 and -0.274 "
+      "mm/s over seeds 1-3, and columns a third as tall, the same in everything else, at -0.295, "
+      "-0.280 and -0.283 mm/s (to 80 % of the predicted change); the paper bed with the fluid "
+      "one cell across falls at -0.268, so neither the 2D fluid's lateral structure nor the "
+      "width causes it; the fit fraction does not (20-80 % read alike); what slows a tall "
+      "bed's fall is not identified; the bounds are the five tall-bed falls widened by half "
+      "their spread";
+  return cause;
+}
+
 const std::string& paper_plug_graded_cause() {
   static const std::string cause =
       "the 0.5 m/s packing grades the plug (row voidage 0.424-0.439 over its lowest 1.8 mm, "
@@ -489,6 +504,12 @@ std::vector<CaseSpec> paper_cases() {
     v.push_back(c);
   }
   // Fig. 2: steady at 1.2 mm/s, then 0.9 and 1.5 mm/s; 5 s steady windows, timed as above.
+  // The fall to 0.9 mm/s is slow in a bed of the paper's height whatever its width, walls or
+  // fluid (the gold README, "The slow fall is not the fluid's lateral structure"): the five
+  // tall-bed falls measured (1D periodic columns of the paper's height at seeds 1-3, the 2D and
+  // the nx1 paper beds) span -0.257 to -0.276 mm/s; the bound widens them by half that spread.
+  const double tall_fall_lo = -0.2764e-3, tall_fall_hi = -0.2569e-3;
+  const double tall_fall_margin = 0.5 * (tall_fall_hi - tall_fall_lo);
   for (double u2 : {0.9e-3, 1.5e-3}) {
     CaseSpec c;
     c.name = "paper-water-step-1.2-" + str(u2 * 1e3);
@@ -498,6 +519,10 @@ std::vector<CaseSpec> paper_cases() {
     c.sets = cat({soft_water, short_fall, {"fluid.voidage_method=kernel"}});
     c.steady_slope_fraction = 0.8;
     c.doc = "Fig. 2: step 1.2 -> " + str(u2 * 1e3) + " mm/s from steady";
+    if (u2 < 1.2e-3)
+      c.expected = {bounded_failure("surface-speed-from-steady", "difelice",
+                                    tall_fall_lo - tall_fall_margin,
+                                    tall_fall_hi + tall_fall_margin, paper_tall_fall_cause())};
     c.u1 = 1.2e-3;
     c.u2 = u2;
     c.steady_window = 5.0;
@@ -1631,7 +1656,12 @@ CaseSpec with_case_sets(const CaseSpec& spec) {
                                   "'; declared: " + names);
     }
     // Declared and checked as a scene key is (scene::check_number), with its own name.
-    scene::Param p{"case." + key, scene::Type::number, it->unit, 0.0, it->lo, it->hi};
+    scene::Param p;
+    p.key = "case." + key;
+    p.type = scene::Type::number;
+    p.unit = it->unit;
+    p.min = it->lo;
+    p.max = it->hi;
     p.doc = it->doc;
     const std::string source = "--set " + a;
     const double v = scene::parse_number(eq == std::string::npos ? "" : a.substr(eq + 1), source);
