@@ -453,7 +453,8 @@ const std::string& paper_tall_fall_cause() {
       "mm/s over seeds 1-3, and columns a third as tall, the same in everything else, at -0.295, "
       "-0.280 and -0.283 mm/s (to 80 % of the predicted change); the paper bed with the fluid "
       "one cell across falls at -0.268, so neither the 2D fluid's lateral structure nor the "
-      "width causes it; the fit fraction does not (20-80 % read alike); what slows a tall "
+      "width causes it; the fit fraction does not (20-80 % read alike), nor friction (frictionless "
+      "tall columns: -0.254 and -0.262); what slows a tall "
       "bed's fall is not identified; the bounds are the five tall-bed falls widened by half "
       "their spread";
   return cause;
