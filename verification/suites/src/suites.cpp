@@ -441,9 +441,6 @@ constexpr double paper_rain_down_U_pack = 0.5;
 constexpr double paper_rain_down_t_drop = 0.15;
 constexpr double paper_rain_down_duration = 2.0;
 
-/// Why the paper-plug rain-downs slow (the gold's probes/rain-down-plug-profile, graded_plug.py):
-/// the 0.5 m/s packing grades the plug, and the front erodes each layer at the thin plug's
-/// speed for that layer's own U/u_mf(eps).
 /// Why the paper bed's surface falls slowly after the step to 0.9 mm/s (the gold README's
 /// probes paper-water-step-0.9-fluid-nx1 and step-0.9-1d-column-paper-height).
 const std::string& paper_tall_fall_cause() {
@@ -455,11 +452,14 @@ const std::string& paper_tall_fall_cause() {
       "one cell across falls at -0.268, so neither the 2D fluid's lateral structure nor the "
       "width causes it; the fit fraction does not (20-80 % read alike), nor friction (frictionless "
       "tall columns: -0.254 and -0.262); what slows a tall "
-      "bed's fall is not identified; the bounds are the five tall-bed falls widened by half "
-      "their spread";
+      "bed's fall is not identified; the bounds are the four tall-bed falls other than this "
+      "record's own (the three 1D columns, the nx1 paper bed) widened by half their spread";
   return cause;
 }
 
+/// Why the paper-plug rain-downs slow (the gold's probes/rain-down-plug-profile, graded_plug.py):
+/// the 0.5 m/s packing grades the plug, and the front erodes each layer at the thin plug's
+/// speed for that layer's own U/u_mf(eps).
 const std::string& paper_plug_graded_cause() {
   static const std::string cause =
       "the 0.5 m/s packing grades the plug (row voidage 0.424-0.439 over its lowest 1.8 mm, "
@@ -506,10 +506,11 @@ std::vector<CaseSpec> paper_cases() {
   }
   // Fig. 2: steady at 1.2 mm/s, then 0.9 and 1.5 mm/s; 5 s steady windows, timed as above.
   // The fall to 0.9 mm/s is slow in a bed of the paper's height whatever its width, walls or
-  // fluid (the gold README, "The slow fall is not the fluid's lateral structure"): the five
-  // tall-bed falls measured (1D periodic columns of the paper's height at seeds 1-3, the 2D and
-  // the nx1 paper beds) span -0.257 to -0.276 mm/s; the bound widens them by half that spread.
-  const double tall_fall_lo = -0.2764e-3, tall_fall_hi = -0.2569e-3;
+  // fluid (the gold README, "The slow fall is not the fluid's lateral structure"): the tall-bed
+  // falls measured apart from this record's own run (1D periodic columns of the paper's height
+  // at seeds 1-3, the nx1 paper bed) span -0.257 to -0.274 mm/s; the bound widens them by half
+  // that spread.
+  const double tall_fall_lo = -0.2743e-3, tall_fall_hi = -0.2569e-3;
   const double tall_fall_margin = 0.5 * (tall_fall_hi - tall_fall_lo);
   for (double u2 : {0.9e-3, 1.5e-3}) {
     CaseSpec c;
@@ -1663,7 +1664,6 @@ CaseSpec with_case_sets(const CaseSpec& spec) {
     p.unit = it->unit;
     p.min = it->lo;
     p.max = it->hi;
-    p.doc = it->doc;
     const std::string source = "--set " + a;
     const double v = scene::parse_number(eq == std::string::npos ? "" : a.substr(eq + 1), source);
     scene::check_number(p, v, source);
