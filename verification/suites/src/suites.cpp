@@ -318,7 +318,47 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
                      {0.0033248, 0.0034852, 0.0031771});
   packed_line_rows("rong", packed_line, {5607.0, 5362.6, 5949.8},
                    {0.0035652, 0.0037425, 0.003369}, {0.0036551, 0.0035678, 0.0033422});
+  // The rain-down's intercept under Beetstra and Rong: seed 1 of the closure sweep (db4892f,
+  // closures.json) and seeds 1-3 of 1ab0048's tree (closure-probes/rain-down-viscosity), whose
+  // probe also holds the runs of the cause.
+  const std::string drag_magnitude =
+      "The DEM's rain-down depends on the drag's magnitude at the plug, which Eq. (8) leaves out "
+      "(closure-probes/rain-down-viscosity: under Di Felice 2 mu reads 22.7-23.8 mm/s, mu/2 "
+      "37.3-39.0, Table 2's mu 32.2-37.5, mean 35.0). ";
   const std::vector<std::pair<std::string, Expectation>> more{
+      {"rain-down-fit",
+       bounded_by_realisations(
+           "u_D-intercept-paper-method", "beetstra", {0.024341857, 0.03073135, 0.02502701, 0.02859847},
+           "Beetstra's seed 1 of the closure sweep and seeds 1-3 of 1ab0048 read 24.3, 30.7, "
+           "25.0 and 28.6 mm/s. " + drag_magnitude + "Di Felice run at Beetstra's u_mf at eps0 (mu x 1.47) reads "
+           "26.2-32.6 mm/s, mean 29.4, as Beetstra at seeds 1-3 (25.0-30.7, mean 28.1): the "
+           "magnitude carries Beetstra's offset. Beetstra run at Di Felice's u_mf (mu / 1.47) "
+           "reads 27.2-34.0 mm/s, mean 30.8, against Di Felice's 35.0: its voidage dependence "
+           "takes 4.2 mm/s, 1.7 standard errors of that difference (2.5 mm/s).")},
+      {"rain-down-fit",
+       scatter_by_realisations(
+           "u_D-intercept-paper-method", "rong", {0.030170444, 0.03312036, 0.02845657, 0.02507834},
+           "rong's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
+           " (closures.json and closure-probes/rain-down-viscosity)",
+           drag_magnitude + "Rong's drag at eps0 is 1.13 times Di Felice's: Di Felice run at "
+           "Rong's u_mf (mu x 1.13) reads 30.4-36.1 mm/s, mean 34.2, so the magnitude takes 0.8 "
+           "mm/s of Rong's offset (mean 28.9 at seeds 1-3). Rong run at Di Felice's u_mf (mu / "
+           "1.13) reads 31.4-32.8 mm/s, mean 31.9: Rong's voidage and Re dependence takes 3.1 "
+           "mm/s; the 2.2 mm/s left is within one standard error of the four means' sum (3.4 mm/s).")},
+      // The R^2 of the line through the four speeds follows their seed scatter (Di Felice run
+      // at Rong's u_mf read 0.962, 0.980 and 0.920 at seeds 1-3).
+      {"rain-down-fit",
+       scatter_by_realisations("fit-r2-paper-method", "beetstra",
+                               {0.98837122, 0.9172366, 0.9985181, 0.9989379},
+                               "beetstra's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
+                               " (closures.json and closure-probes/rain-down-viscosity)",
+                               "A line through four speeds that scatter from seed to seed.")},
+      {"rain-down-fit",
+       scatter_by_realisations("fit-r2-paper-method", "rong",
+                               {0.95268115, 0.9220269, 0.9934136, 0.9831737},
+                               "rong's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
+                               " (closures.json and closure-probes/rain-down-viscosity)",
+                               "A line through four speeds that scatter from seed to seed.")},
       {"rain-down-fit",
        scatter_limited("u_D-intercept-paper-method", {0.040758, 0.034884, 0.041322},
                        "The extrapolation of four rain-down speeds amplifies their seed "
