@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
 #include <memory>
 #include <optional>
 #include <string>
@@ -109,27 +108,18 @@ int run_scene(const RunOptions& o) {
   s.set_value("run.duration", duration, "--duration");  // what runs (the time estimate uses it)
   if (!o.out.empty()) require_writable(o.out);
   std::string from = o.from;
-  std::string cache_entry, cache_tmp;
+  PackCacheEntry cache;
   if (!o.pack_cache.empty()) {
     if (!from.empty())
       throw std::invalid_argument("run: --from and --pack-cache exclude each other");
     require_writable(o.pack_cache);
-    const std::filesystem::path entry = std::filesystem::path(o.pack_cache) / packed_bed_key(s);
-    if (std::filesystem::exists(entry / "packed.ckpt") && std::filesystem::exists(entry / "packed.json")) {
-      from = entry.string();
-    } else {
-      cache_entry = entry.string();
-      cache_tmp = cache_entry + ".tmp." + std::to_string(::getpid());
-    }
+    cache = pack_cache_entry(o.pack_cache, s);
+    from = cache.from;
   }
   CoupledRun run(s, !o.quiet, from);
-  if (!cache_entry.empty()) {  // packed here: into the cache, renamed into place when complete
-    std::filesystem::create_directories(cache_tmp);
-    run.save_packed_bed(cache_tmp);
-    std::error_code ec;
-    std::filesystem::rename(cache_tmp, cache_entry, ec);
-    if (ec) std::filesystem::remove_all(cache_tmp);  // another run stored the same bed first
-    if (!o.quiet) std::printf("[pack] cached in %s\n", cache_entry.c_str());
+  if (!cache.store.empty()) {  // packed here: into the cache
+    run.store_packed_bed(cache.store);
+    if (!o.quiet) std::printf("[pack] cached in %s\n", cache.store.c_str());
   }
   run.run(duration, o.out);
   return 0;

@@ -56,6 +56,8 @@ struct VerifyOptions {
   bool resume = false;
   bool list = false;
   bool rescore = false;
+  std::string pack_cache;      // a case process: the suite's packing cache (case_args)
+  bool no_pack_cache = false;  // --no-pack-cache: every case packs its own bed
   std::string executor = "local";   // local | slurm
   v::SlurmOptions slurm;            // --partition, --time, --mem, --account, --sbatch-arg, --poll
 };
@@ -83,6 +85,7 @@ int run_one(const VerifyOptions& o) {
       co.closure = o.closure;
       co.verbose = true;
       co.checkpoint_every_s = o.checkpoint_every;
+      co.pack_cache = o.pack_cache;
       co.rescore = o.rescore;
       json r;
       try {
@@ -113,6 +116,12 @@ std::vector<std::string> case_args(const VerifyOptions& o, const std::string& na
                                 "--out", fs::absolute(dir).string(), "--checkpoint-every",
                                 std::to_string(o.checkpoint_every)};
   if (o.rescore) args.push_back("--rescore");
+  // The suite's packing cache: cases that pack the same bed (the same packing keys and seed)
+  // pack it once. Not in the trade study, whose costs are each run's whole wall time.
+  if (o.suite != "trade" && !o.no_pack_cache) {
+    args.push_back("--pack-cache");
+    args.push_back(fs::absolute(fs::path(o.out) / "pack-cache").string());
+  }
   for (const auto& a : o.sets) {
     args.push_back("--set");
     args.push_back(a);
@@ -290,6 +299,8 @@ int run_suite(const VerifyOptions& o) {
                             "checkpoint.bin"})
         fs::remove(dir / f);
       fs::remove_all(dir / "checkpoint");
+      fs::remove_all(dir / "past");  // the past left for the cases that share it
+      fs::remove_all(dir / "past.tmp");
     }
   }
   std::printf("[verify] suite %s: %zu cases to run, %s, output %s\n", o.suite.c_str(),
@@ -299,7 +310,12 @@ int run_suite(const VerifyOptions& o) {
   for (const auto* c : todo) {
     const fs::path dir = out / "cases" / c->name;
     fs::create_directories(dir);
-    tasks.push_back({c->name, dir, case_args(co, c->name, dir)});
+    v::CaseTask t{c->name, dir, case_args(co, c->name, dir), {}, {}};
+    if (!c->shares_past_with.empty()) {  // after the past it shares is there (the local pool)
+      t.after_task = c->shares_past_with;
+      t.after_file = out / "cases" / c->shares_past_with / "past" / "past.json";
+    }
+    tasks.push_back(std::move(t));
   }
   int failures_to_run = 0;
   std::map<std::string, std::string> errors;  // log tails of the cases that failed to run
@@ -434,6 +450,11 @@ Subcommand verify_command() {
             sub.add_flag("--resume", o->resume,
                          "keep finished cases and resume unfinished ones from their checkpoints");
             sub.add_flag("--list", o->list, "list the suite's cases");
+            sub.add_option("--pack-cache", o->pack_cache,
+                           "packing cache of one case's process (a suite run gives its cases "
+                           "OUT/pack-cache, the trade study none)");
+            sub.add_flag("--no-pack-cache", o->no_pack_cache,
+                         "every case packs its own bed (no OUT/pack-cache)");
             sub.add_flag("--rescore", o->rescore,
                          "score finished cases again from their files, without running them");
             sub.add_option("--executor", o->executor,

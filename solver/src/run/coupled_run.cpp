@@ -23,6 +23,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace fluidbed {
 
@@ -117,6 +118,14 @@ std::string packed_bed_key(const scene::Scene& scene) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
+}
+
+PackCacheEntry pack_cache_entry(const std::string& cache_dir, const scene::Scene& scene) {
+  const std::filesystem::path entry = std::filesystem::path(cache_dir) / packed_bed_key(scene);
+  if (std::filesystem::exists(entry / packed_checkpoint) &&
+      std::filesystem::exists(entry / packed_record))
+    return {entry.string(), ""};
+  return {"", entry.string()};
 }
 
 CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::string& packed_from)
@@ -1008,11 +1017,16 @@ void CoupledRun::save_checkpoint(const std::string& dir) const {
   fs::rename(tmp, final_dir);
 }
 
-void CoupledRun::load_checkpoint(const std::string& dir) {
+void CoupledRun::load_checkpoint(const std::string& dir) { load_state(dir, false); }
+
+void CoupledRun::load_shared_past(const std::string& dir) { load_state(dir, true); }
+
+void CoupledRun::load_state(const std::string& dir, bool shared_past) {
   namespace fs = std::filesystem;
+  const std::string what = shared_past ? "shared past " + dir : "--resume " + dir;
   const fs::path from = fs::path(dir) / checkpoint_folder;
   if (!fs::exists(from / "run.ckpt") || !fs::exists(from / "dem.ckpt"))
-    throw std::invalid_argument("--resume " + dir + ": no checkpoint there (" +
+    throw std::invalid_argument(what + ": no checkpoint there (" +
                                 (from / "run.ckpt").string() + "; a run with --out writes one "
                                 "at its end and every run.checkpoint_interval s)");
   io::BinaryReader in((from / "run.ckpt").string());
@@ -1031,16 +1045,46 @@ void CoupledRun::load_checkpoint(const std::string& dir) {
   const scene::Scene saved = scene::Scene::from_toml(scene_text, in.path());
   for (const auto& p : scene::params()) {
     if (p.key.rfind("run.", 0) == 0) continue;  // output and wall-clock settings may change
+    if (shared_past && p.key.rfind("inlet.", 0) == 0) continue;  // compared as a schedule below
     const std::string a = saved.value_text(p.key), b = scene_.value_text(p.key);
     if (a != b)
-      throw std::invalid_argument("--resume " + dir + ": " + p.key + " = " + b +
+      throw std::invalid_argument(what + ": " + p.key + " = " + b +
                                   " here, but the checkpoint ran with " + p.key + " = " + a +
-                                  "; only run.* keys may change on a resume");
+                                  (shared_past ? "; only run.* and inlet.* keys may differ"
+                                               : "; only run.* keys may change on a resume"));
   }
   RunState r;
   visit_run_state(in, r);
   if (r.eps.size() != eps_.size() || bool(r.has_fluid) != (fluid_ != nullptr))
     throw std::invalid_argument(in.path() + ": written for another grid or fluid setting");
+  if (shared_past) {
+    if (!fluid_) throw std::invalid_argument(what + ": a run without fluid has no inlet to share");
+    if (t_ != 0.0 || summary_.dem_steps != 0)
+      throw std::logic_error(what + ": only a run that has not stepped takes a shared past");
+    // The same inlet velocity at every time up to the checkpoint's: both schedules are step or
+    // linear between their points, so they agree on [0, t] where they agree at the points of
+    // both up to t, and at t.
+    const coupling::InletSchedule past(r.inlet_times, r.inlet_velocities,
+                                       static_cast<coupling::InletSchedule::Profile>(r.inlet_profile));
+    if (past.profile() != inlet_->profile())
+      throw std::invalid_argument(what + ": the inlet profiles differ");
+    std::vector<double> points{r.t};
+    for (const auto* times : {&past.times(), &inlet_->times()})
+      for (double tp : *times)
+        if (tp <= r.t) points.push_back(tp);
+    for (double tp : points)
+      if (past.at(tp) != inlet_->at(tp))
+        throw std::invalid_argument(what + ": the inlet is " + num(inlet_->at(tp)) +
+                                    " m/s here at t = " + num(tp) + " s, " + num(past.at(tp)) +
+                                    " m/s in the checkpoint's run, before its time " + num(r.t) + " s");
+    if (bool(r.adaptive) != adaptive_interval_ ||
+        (adaptive_interval_ && r.nominal_interval != nominal_interval_))
+      throw std::invalid_argument(
+          what + ": the automatic coupling interval's ceiling is " +
+          std::to_string(nominal_interval_) + " DEM steps here, " +
+          std::to_string(r.nominal_interval) + " in the checkpoint's run (the top inlet velocity "
+          "sets it)");
+  }
   dem_->load_checkpoint((from / "dem.ckpt").string());
   t_ = r.t;
   interval_ = r.interval;
@@ -1056,8 +1100,9 @@ void CoupledRun::load_checkpoint(const std::string& dir) {
   last_drag_y_ = r.last_drag_y;
   last_max_Re_ = r.last_max_Re;
   if (fluid_) {
-    inlet_.emplace(r.inlet_times, r.inlet_velocities,
-                   static_cast<coupling::InletSchedule::Profile>(r.inlet_profile));
+    if (!shared_past)  // a shared past keeps this run's own schedule
+      inlet_.emplace(r.inlet_times, r.inlet_velocities,
+                     static_cast<coupling::InletSchedule::Profile>(r.inlet_profile));
     fluid_->restore(r.fluid);
     refresh_cell_fields();  // the cell weights are rebuilt at the next interval's start
   }
@@ -1089,6 +1134,17 @@ void CoupledRun::write_series(const std::string& dir, bool with_final) const {
     if (with_final) entry(clock_.snapshot, final_snapshot_time_);
     f << "</Collection>\n</VTKFile>\n";
   }
+}
+
+bool CoupledRun::store_packed_bed(const std::string& entry) const {
+  const std::string tmp = entry + ".tmp." + std::to_string(::getpid());
+  std::filesystem::create_directories(tmp);
+  save_packed_bed(tmp);
+  std::error_code ec;
+  std::filesystem::rename(tmp, entry, ec);
+  if (!ec) return true;
+  std::filesystem::remove_all(tmp);  // another run stored the same bed first
+  return false;
 }
 
 void CoupledRun::save_packed_bed(const std::string& dir) const {

@@ -127,11 +127,25 @@ class LocalExecutor final : public Executor {
            const std::function<void(const TaskEnd&)>& on_end,
            const std::function<void()>& on_tick) override {
     std::map<pid_t, std::pair<const CaseTask*, Clock::time_point>> running;
-    std::size_t next = 0;
+    std::vector<const CaseTask*> waiting;  // in order; each starts when ready (CaseTask::after_*)
+    for (const auto& t : tasks) waiting.push_back(&t);
+    std::set<std::string> ended;
+    std::set<std::string> names;
+    for (const auto& t : tasks) names.insert(t.name);
+    auto ready = [&](const CaseTask& t) {
+      return t.after_task.empty() || !names.count(t.after_task) || ended.count(t.after_task) ||
+             (!t.after_file.empty() && fs::exists(t.after_file));
+    };
     auto last_tick = Clock::now();
-    while (next < tasks.size() || !running.empty()) {
-      while (next < tasks.size() && static_cast<int>(running.size()) < jobs_) {
-        const CaseTask& t = tasks[next++];
+    while (!waiting.empty() || !running.empty()) {
+      for (auto it = waiting.begin();
+           it != waiting.end() && static_cast<int>(running.size()) < jobs_;) {
+        if (!ready(**it)) {
+          ++it;
+          continue;
+        }
+        const CaseTask& t = **it;
+        it = waiting.erase(it);
         const pid_t pid = spawn(t);
         running[pid] = {&t, Clock::now()};
         on_start(t.name, "pid " + std::to_string(pid));
@@ -147,6 +161,7 @@ class LocalExecutor final : public Executor {
         e.state = WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                                     : "signal " + std::to_string(WTERMSIG(status));
         e.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && finished(*t);
+        ended.insert(t->name);
         on_end(e);
         continue;
       }

@@ -129,6 +129,14 @@ scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
 // bursts of 0.16-0.43 mm/s where Eq. (7) gives 0.30), and the steady 1D bed forms close-packed
 // rafts below the cell scale (README: the step from steady); the kernel spreads a particle over
 // two cells and the rise is linear.
+/// The rain-downs of one fit pack the same plug until the drop: the first (1.15 u_mf) leaves
+/// its past, the others start from it (CaseSpec::shares_past_with).
+void share_plug_packing(CaseSpec& c, double U_over_umf, const std::string& prefix) {
+  constexpr double first = 1.15;
+  if (U_over_umf == first) c.leaves_past = true;
+  else c.shares_past_with = prefix + str(first);
+}
+
 CaseSpec glass_column_case() {
   CaseSpec c;
   c.kind = Kind::column;
@@ -405,6 +413,9 @@ std::vector<CaseSpec> quick_cases() {
   for (double u2 : {1.5e-3, 0.9e-3}) {
     CaseSpec c = glass_column_case();
     c.name = "glass-step-" + str(u2 * 1e3);
+    // One run to the step for both: the step to 0.9 mm/s starts from the past of the other.
+    if (u2 > 1.2e-3) c.leaves_past = true;
+    else c.shares_past_with = "glass-step-1.5";
     c.sets = cat({soft_water, short_fall,
                   {"particles.count=1200", "box.width=3.6e-3", "box.height=0.03",
                    "fluid.nx=6", "fluid.ny=50", "fluid.voidage_method=kernel"}});
@@ -460,6 +471,7 @@ std::vector<CaseSpec> quick_cases() {
   for (double f : {1.15, 1.3, 1.45, 1.6}) {
     CaseSpec c = rain_down_case(f);
     c.name = "rain-down-" + str(f);
+    share_plug_packing(c, f, "rain-down-");
     v.push_back(c);
   }
   // curve-glass and curve-alumina: the fluidization curve (fluidization_curve_case) of each
@@ -609,6 +621,9 @@ std::vector<CaseSpec> paper_cases() {
   for (double u2 : {0.9e-3, 1.5e-3}) {
     CaseSpec c;
     c.name = "paper-water-step-1.2-" + str(u2 * 1e3);
+    // One run to the step for both: the step to 1.5 mm/s starts from the past of the other.
+    if (u2 < 1.2e-3) c.leaves_past = true;
+    else c.shares_past_with = "paper-water-step-1.2-0.9";
     c.kind = Kind::column;
     c.scene = "water-glass";
     // Kernel voidage, as the quick columns (exact volumes lock the surface to cell faces).
@@ -664,6 +679,7 @@ std::vector<CaseSpec> paper_cases() {
   for (double f : {1.15, 1.3, 1.45, 1.6, 1.75}) {
     CaseSpec c = rain_down_case(f);
     c.name = "paper-rain-down-" + str(f);
+    share_plug_packing(c, f, "paper-rain-down-");
     c.doc = "Fig. 5: rain-down at " + str(f) + " u_mf, Table 2's bed as the plug";
     c.fit_group = "paper-rain-down";
     c.sets = short_fall;
@@ -725,6 +741,7 @@ std::vector<CaseSpec> rain_down_study_cases() {
     for (double f : {1.15, 1.3, 1.45, 1.6}) {
       CaseSpec c = rain_down_case(f);
       c.name = "study-" + g.name + "-" + str(f);
+      share_plug_packing(c, f, "study-" + g.name + "-");
       c.fit_group = "study-" + g.name;
       c.sets = cat({short_fall,
                     {"particles.count=" + std::to_string(g.count), "box.width=" + str(g.width),
@@ -748,6 +765,15 @@ struct Row {
 
 
 using Clock = std::chrono::steady_clock;
+
+/// A case's past for the cases that share it (CaseSpec::leaves_past): DIR/past/ holds
+/// packed.ckpt, packed.json, checkpoint/, timeseries.csv, fields.csv and past.json.
+constexpr const char* past_folder = "past";
+constexpr const char* past_record = "past.json";
+
+/// Where a case departs from the past it shares: a column's step, a rain-down's drop (the inlet
+/// the run chooses from the plug).
+double past_until(const CaseSpec& c) { return c.kind == Kind::rain_down ? c.t_drop : c.t_step; }
 
 /// Drives one run: samples every `interval`, voidage fields from `fields_from`, checkpoints,
 /// progress, and resume from dir/checkpoint.* (see README: what resumes).
@@ -911,7 +937,33 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
                       fs::exists(fs::path(dir) / "checkpoint" / "run.ckpt") &&
                       fs::exists(fs::path(dir) / "packed.ckpt");
   const auto t0 = Clock::now();
-  CoupledRun run(s, o.verbose && !o.rescore, resume ? dir : std::string());
+  // A past shared with another case (CaseSpec::shares_past_with): its packed bed, if it was
+  // packed for this scene by this build (the rest is checked once the run is built).
+  const fs::path past_dir = spec_in.shares_past_with.empty()
+                                ? fs::path()
+                                : fs::path(dir).parent_path() / spec_in.shares_past_with / past_folder;
+  json past;
+  if (!resume && !past_dir.empty() && fs::exists(past_dir / past_record)) {
+    std::ifstream(past_dir / past_record) >> past;
+    if (past.value("packed_bed_key", "") != packed_bed_key(s)) {
+      if (o.verbose)
+        std::printf("[verify] %s: the past left by %s was packed for another scene or build; "
+                    "running from the start\n", spec_in.name.c_str(), spec_in.shares_past_with.c_str());
+      past = json();
+    }
+  }
+  PackCacheEntry cache;  // the packed bed from the suite's cache, or stored there once packed
+  if (!resume && past.is_null() && !o.pack_cache.empty()) cache = pack_cache_entry(o.pack_cache, s);
+  const std::string packed_from = resume ? dir : !past.is_null() ? past_dir.string() : cache.from;
+  CoupledRun run(s, o.verbose && !o.rescore, packed_from);
+  if (!cache.store.empty()) run.store_packed_bed(cache.store);
+  const fs::path past_tmp = fs::path(dir) / (std::string(past_folder) + ".tmp");
+  if (spec_in.leaves_past && !resume) {
+    fs::remove_all(past_tmp);
+    fs::create_directories(past_tmp);
+    run.save_packed_bed(past_tmp.string());
+  }
+  json shared_past;  // the run info's note of the past it started from
   const double W = s.config().box.width, D = s.config().box.depth;
   const double box_top = s.config().box.height, d_p = s.config().material.d;
   const bool periodic = s.config().box.periodic_x;
@@ -951,6 +1003,42 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
   }
   const CaseSpec& spec = d.spec;
   const double fields_from = keep_fields ? spec.snapshot_from : 1e300;
+  if (!past.is_null()) {
+    // The past holds: the same step time, sampling and fields, and the same run up to there
+    // (load_shared_past refuses what differs before it loads anything).
+    std::string differs;
+    if (past.at("until").get<double>() != past_until(spec))
+      differs = "the step or drop at " + str(past_until(spec)) + " s here, " +
+                str(past.at("until").get<double>()) + " s there";
+    else if (past.at("sample_interval").get<double>() != interval) differs = "the sampling interval";
+    else if (past.at("fields_from").get<double>() != fields_from) differs = "the voidage fields kept";
+    else if (past.at("voidage_method").get<std::string>() != s.config().fluid.voidage_method)
+      differs = "the voidage method";
+    if (differs.empty()) {
+      try {
+        run.load_shared_past(past_dir.string());
+      } catch (const std::invalid_argument& e) {
+        differs = e.what();
+      }
+    }
+    if (!differs.empty()) {
+      if (o.verbose)
+        std::printf("[verify] %s: not starting from the past of %s (%s); running from the start\n",
+                    spec.name.c_str(), spec.shares_past_with.c_str(), differs.c_str());
+    } else {
+      read_files(past_dir / "timeseries.csv", past_dir / "fields.csv", run.time(), d);
+      std::ifstream in(past_dir / "timeseries.csv");  // ... and those rows as they were written
+      std::string line;
+      std::getline(in, line);
+      for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k)
+        kept_rows.push_back(line);
+      read_plug(past_dir / "plug.csv", run.time(), d);
+      shared_past = {{"case", spec.shares_past_with}, {"t", run.time()}};
+      if (o.verbose)
+        std::printf("[verify] %s: starts from the past of %s at t = %.4f s (the run up to the "
+                    "step or drop is that case's)\n", spec.name.c_str(), spec.shares_past_with.c_str(), run.time());
+    }
+  }
   d.n_particles = static_cast<int>(run.dem().size());
   // Rewrite the files with what is kept, then append.
   std::ofstream csv(csv_path), fcsv(fields_path);
@@ -1008,7 +1096,36 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
       event_done = true;
     }
   };
-  if (!resume) record();
+  if (!resume && shared_past.is_null()) record();
+  // The past this run leaves (CaseSpec::leaves_past): its state at the last sample before the
+  // step, once, with the packed bed and the files up to there; renamed into place when whole.
+  const double until = past_until(spec);
+  bool past_left = !spec.leaves_past || until <= 0 || fs::exists(fs::path(dir) / past_folder);
+  auto leave_past = [&] {
+    csv.flush();
+    fcsv.flush();
+    if (!fs::exists(past_tmp / "packed.ckpt")) {  // resumed: the bed from this case's folder
+      fs::create_directories(past_tmp);
+      for (const char* f : {"packed.ckpt", "packed.json"})
+        fs::copy_file(fs::path(dir) / f, past_tmp / f, fs::copy_options::overwrite_existing);
+    }
+    run.save_checkpoint(past_tmp.string());
+    fs::copy_file(csv_path, past_tmp / "timeseries.csv", fs::copy_options::overwrite_existing);
+    fs::copy_file(fields_path, past_tmp / "fields.csv", fs::copy_options::overwrite_existing);
+    if (pcsv.is_open()) {
+      pcsv.flush();
+      fs::copy_file(fs::path(dir) / "plug.csv", past_tmp / "plug.csv", fs::copy_options::overwrite_existing);
+    }
+    std::ofstream(past_tmp / past_record)
+        << json{{"case", spec.name}, {"t", run.time()}, {"until", until},
+                {"sample_interval", interval}, {"fields_from", fields_from},
+                {"voidage_method", s.config().fluid.voidage_method},
+                {"packed_bed_key", packed_bed_key(s)}, {"commit", fluidbed::solver::commit()}}
+               .dump(2);
+    fs::remove_all(fs::path(dir) / past_folder);
+    fs::rename(past_tmp, fs::path(dir) / past_folder);
+    past_left = true;
+  };
   const auto t_run = Clock::now();
   auto last_ck = Clock::now(), last_progress = Clock::now();
   const double t_start = run.time();
@@ -1017,6 +1134,8 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
   for (++k; k <= n_steps; ++k) {
     run.advance_to(k * interval);
     record();
+    if (!past_left && (k + 1) * interval >= until - 1e-12 && run.time() < until - 1e-12)
+      leave_past();
     if (hooks.done && hooks.done(d)) break;
     const auto now = Clock::now();
     const double t = run.time();
@@ -1062,6 +1181,7 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
                     {"E", s.config().particles.E},
                     {"eps0", d.eps0},
                     {"packing_converged", run.packing().converged},
+                    {"packed_bed_from_cache", !cache.from.empty()},
                     {"simulated_s", run.time()},
                     {"coupling_interval_min", sum.coupling_interval_min},
                     {"wall_s", d.wall_s},
@@ -1075,6 +1195,7 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
                     {"overrides", spec.sets}};
   if (!spec.case_sets.empty()) d.run_info["case_overrides"] = spec.case_sets;
   if (resume) d.run_info["note"] = "resumed from the run's checkpoint (bitwise the uninterrupted run)";
+  if (!shared_past.is_null()) d.run_info["shared_past"] = shared_past;
   return d;
 }
 

@@ -101,6 +101,14 @@ void write_timeseries_row(std::ostream& out, const Sample& s);
 /// of the commit that packs, so a cached bed is only reused by the code that packed it.
 std::string packed_bed_key(const scene::Scene& scene);
 
+/// A scene's entry in a packing cache folder: `from` is the entry when it holds a packed bed
+/// (give it to CoupledRun as packed_from); otherwise empty, and `store` is where
+/// store_packed_bed puts the bed that this run packs.
+struct PackCacheEntry {
+  std::string from, store;
+};
+PackCacheEntry pack_cache_entry(const std::string& cache_dir, const scene::Scene& scene);
+
 class CoupledRun {
  public:
   /// Validates the scene and builds everything; packs the bed (deterministic for the seed).
@@ -132,10 +140,25 @@ class CoupledRun {
   /// Writes the packed bed (packed.ckpt, packed.json) to dir, for `run --from` and resumes;
   /// only before the first step. run() does it when it starts at t = 0 with an output folder.
   void save_packed_bed(const std::string& dir) const;
+  /// Stores the packed bed into a packing cache entry (pack_cache_entry's `store`): written to
+  /// a temporary folder beside it and renamed into place, so a reader never sees half a bed;
+  /// where another run stored the same bed first, that one is kept. Returns whether this run
+  /// stored it. Only before the first step.
+  bool store_packed_bed(const std::string& entry) const;
   /// Loads DIR/checkpoint/ into a run built from the same scene (every key but run.* must
   /// equal the checkpoint's, or it is refused naming the key); run_until() then continues
   /// bitwise as the uninterrupted run would have.
   void load_checkpoint(const std::string& dir);
+  /// Starts this run from another run's checkpoint in DIR/checkpoint/ that shares its past: a
+  /// run whose inlet schedule differs from this one's only after the checkpoint's time (the
+  /// two steps of Fig. 2 from one steady bed). Every key but run.* and inlet.* must equal the
+  /// checkpoint's, the two schedules must give the same velocity at every time up to the
+  /// checkpoint's, and the automatic interval's ceiling (set from the schedule's top velocity)
+  /// must be the same; otherwise it is refused (std::invalid_argument, naming what differs)
+  /// before anything is loaded. This run keeps its own schedule; run_until() then continues
+  /// bitwise as this run from its start would have. Give it a run built on the same packed bed
+  /// (packed_from) whose inlet is already set.
+  void load_shared_past(const std::string& dir);
 
   /// Runs until t (absolute run time) without output (used by verification cases).
   void advance_to(double t);
@@ -159,6 +182,9 @@ class CoupledRun {
   const RunSummary& summary() const { return summary_; }
   double time() const { return t_; }
   int coupling_interval() const { return interval_; }
+  /// The automatic interval's ceiling (from the particle relaxation time and the fluid's
+  /// explicit limit at the schedule's top velocity); the fixed interval otherwise.
+  int nominal_interval() const { return adaptive_interval_ ? nominal_interval_ : interval_; }
   double dt_cfd() const { return interval_ * dem_->config().dt; }
   std::string description() const;
 
@@ -181,6 +207,8 @@ class CoupledRun {
   /// Automatic interval: the next interval from the last fluid step's explicit-stable dt and
   /// smallest particle relaxation time, at most nominal_interval_.
   void adapt_interval(double explicit_stable_dt, double min_relaxation_time);  ///< dem.allow_unstable_dt: stop where contacts exceed the limit
+  /// load_checkpoint and load_shared_past: the checks, then the state.
+  void load_state(const std::string& dir, bool shared_past);
   void refresh_cell_fields();
   void write_vtk(const std::string& dir, int index) const;
 

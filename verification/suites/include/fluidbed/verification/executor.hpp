@@ -22,6 +22,12 @@ struct CaseTask {
   std::string name;
   std::filesystem::path dir;
   std::vector<std::string> args;
+  /// The local pool starts this task once `after_file` exists or the task named `after_task`
+  /// has ended (a case that shares another's past: that case's past.json); meanwhile it starts
+  /// the tasks behind it. Empty: at once. Slurm starts every task at once (the case then runs
+  /// from its start unless the file is already there).
+  std::filesystem::path after_file;
+  std::string after_task;
 };
 
 /// How a case's process ended.

@@ -128,6 +128,15 @@ struct CaseSpec {
   /// Score the rise from the packed bed and the steady voidage at u1 (false: a second step of
   /// a column whose first 5 s another case already scores)
   bool score_from_packed = true;
+  /// A column whose run before t_step is another case's of the suite (the same scene, seed,
+  /// packed bed and inlet before the step; only u2 differs): where that case has left its state
+  /// at its last sample before the step (OUT/cases/<shares_past_with>/past/, leaves_past),
+  /// this case starts there instead of running that part again, bitwise the same run (the
+  /// check is CoupledRun::load_shared_past); otherwise it runs from its start. Empty: none.
+  std::string shares_past_with;
+  /// Leaves the run's state at its last sample before t_step in DIR/past/ (with the packed
+  /// bed and the time series up to there) for the cases that share it.
+  bool leaves_past = false;
   double slope_tolerance = 0.05;
   double voidage_tolerance = 0.02;
   // regime
@@ -196,6 +205,10 @@ struct CaseOptions {
   std::string closure;   ///< empty: the scene's
   bool verbose = false;  ///< progress lines on stdout
   double checkpoint_every_s = 0;  ///< wall seconds between checkpoints (0: none)
+  /// A packing cache folder (`fluidbed run --pack-cache`): a case whose packed bed is there
+  /// loads it instead of packing (bitwise the same run), and one that packs stores its bed
+  /// there for the cases after it. A suite run gives its cases OUT/pack-cache. Empty: none.
+  std::string pack_cache;
   /// Re-score only: read timeseries.csv, fields.csv and the run info of an earlier case.json
   /// in the folder instead of running (scoring changes without new simulations).
   bool rescore = false;
