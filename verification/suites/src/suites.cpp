@@ -1033,7 +1033,8 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
       for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k)
         kept_rows.push_back(line);
       read_plug(past_dir / "plug.csv", run.time(), d);
-      shared_past = {{"case", spec.shares_past_with}, {"t", run.time()}};
+      shared_past = {{"case", spec.shares_past_with}, {"t", run.time()},
+                     {"dem_steps", run.summary().dem_steps}};
       if (o.verbose)
         std::printf("[verify] %s: starts from the past of %s at t = %.4f s (the run up to the "
                     "step or drop is that case's)\n", spec.name.c_str(), spec.shares_past_with.c_str(), run.time());
@@ -1835,9 +1836,15 @@ json with_estimate(json run_info, const std::string& scene) {
   for (const SceneCost& c : scene_costs)
     if (scene == c.scene && run_info.value("particles", 0) == c.particles &&
         run_info.contains("particle_steps") && run_info.at("particle_steps").is_number()) {
+      // A case started from a shared past ran only the steps after it (its particle_steps,
+      // as the run's summary, count the past's too).
+      const double past_steps =
+          run_info.contains("shared_past")
+              ? run_info.at("shared_past").value("dem_steps", 0.0) * c.particles : 0.0;
       run_info["estimated_wall_s"] =
-          run_info.at("particle_steps").get<double>() * c.ns_per_particle_step * 1e-9;
-      run_info["estimate_basis"] = c.basis;
+          (run_info.at("particle_steps").get<double>() - past_steps) * c.ns_per_particle_step * 1e-9;
+      run_info["estimate_basis"] =
+          std::string(c.basis) + (past_steps > 0 ? "; the steps after the shared past only" : "");
     }
   return run_info;
 }
