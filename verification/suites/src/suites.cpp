@@ -333,7 +333,20 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       "The DEM's rain-down depends on the drag's magnitude at the plug, which Eq. (8) leaves out "
       "(closure-probes/rain-down-viscosity: under Di Felice 2 mu reads 22.7-23.8 mm/s, mu/2 "
       "37.3-39.0, Table 2's mu 32.2-37.5, mean 35.0). ";
+  // Beetstra's fall after the step to 0.9 mm/s against the bed's height: seeds 1-3 of this
+  // record (the sweep's seed 1, bf534ec's seeds 2-3), and closure-probes/step-0.9-height.
+  const std::string beetstra_tall_fall =
+      "the bed's height, as for the paper's bed under Di Felice (paper_tall_fall_cause): the same "
+      "case with 600, 1200 and 2400 particles (the height doubling, the width and cells kept) "
+      "falls at -0.287 (mean of seeds 1-4), -0.277 (seeds 1-3) and -0.213 mm/s (seeds 1-2) "
+      "under Beetstra, and at -0.300 (1200, seeds 1-3) and -0.290 (2400, seeds 1-2) under Di "
+      "Felice; Beetstra's fall slows at a lower height and more; the final voidage passes in "
+      "every run; why a tall bed falls slowly is not established "
+      "(closure-probes/step-0.9-height)";
   const std::vector<std::pair<std::string, Expectation>> more{
+      {"glass-step-0.9",
+       bounded_by_realisations("surface-speed-from-steady", "beetstra",
+                               {-0.27749027e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},
       {"rain-down-fit",
        bounded_by_realisations(
            "u_D-intercept-paper-method", "beetstra", {0.024341857, 0.03073135, 0.02502701, 0.02859847},
