@@ -288,6 +288,9 @@ int run_suite(const VerifyOptions& o) {
     for (const auto* c : todo) names.push_back(c->name);
     executor->before_start(names);  // may refuse (Slurm tasks of an earlier run still live)
   }
+  // A fresh run packs afresh: a cached bed is keyed by the commit, not by a changed working
+  // tree (a --resume keeps the cache with the checkpoints).
+  if (!o.resume && !o.rescore) fs::remove_all(out / "pack-cache");
   for (const auto* c : todo) {
     const fs::path dir = out / "cases" / c->name;
     if (!o.rescore) {

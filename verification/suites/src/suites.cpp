@@ -326,19 +326,20 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
                      {0.0033248, 0.0034852, 0.0031771});
   packed_line_rows("rong", packed_line, {5607.0, 5362.6, 5949.8},
                    {0.0035652, 0.0037425, 0.003369}, {0.0036551, 0.0035678, 0.0033422});
-  // The rain-down's intercept under Beetstra and Rong: seed 1 of the closure sweep (db4892f,
-  // closures.json) and seeds 1-3 of 1ab0048's tree (closure-probes/rain-down-viscosity), whose
-  // probe also holds the runs of the cause.
+  // The rain-down's intercept under Beetstra and Rong: seed 1 of db4892f's closure sweep (an
+  // older solver) and seeds 1-3 of 1ab0048's tree (closure-probes/rain-down-viscosity; seed 1
+  // is the sweep of 2026-12-22's), whose probe also holds the runs of the cause.
   const std::string drag_magnitude =
       "The DEM's rain-down depends on the drag's magnitude at the plug, which Eq. (8) leaves out "
       "(closure-probes/rain-down-viscosity: under Di Felice 2 mu reads 22.7-23.8 mm/s, mu/2 "
       "37.3-39.0, Table 2's mu 32.2-37.5, mean 35.0). ";
   // Beetstra's fall after the step to 0.9 mm/s against the bed's height: seeds 1-3 of this
-  // record (the sweep's seed 1, bf534ec's seeds 2-3), and closure-probes/step-0.9-height.
+  // record on the current solver (seed 1 the closure sweep of 2026-12-22, seeds 2-3 bf534ec's
+  // tree), and closure-probes/step-0.9-height.
   const std::string beetstra_tall_fall =
       "the bed's height, as for the paper's bed under Di Felice (paper_tall_fall_cause): the same "
       "case with 600, 1200 and 2400 particles (the height doubling, the width and cells kept) "
-      "falls at -0.287 (mean of seeds 1-4), -0.277 (seeds 1-3) and -0.213 mm/s (seeds 1-2) "
+      "falls at -0.287 (mean of seeds 1-4), -0.275 (seeds 1-3) and -0.213 mm/s (seeds 1-2) "
       "under Beetstra, and at -0.300 (1200, seeds 1-3) and -0.290 (2400, seeds 1-2) under Di "
       "Felice; Beetstra's fall slows at a lower height and more; the final voidage passes in "
       "every run; why a tall bed falls slowly is not established "
@@ -346,11 +347,11 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
   const std::vector<std::pair<std::string, Expectation>> more{
       {"glass-step-0.9",
        bounded_by_realisations("surface-speed-from-steady", "beetstra",
-                               {-0.27749027e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},
+                               {-0.26965647e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},
       {"rain-down-fit",
        bounded_by_realisations(
            "u_D-intercept-paper-method", "beetstra", {0.024341857, 0.03073135, 0.02502701, 0.02859847},
-           "Beetstra's seed 1 of the closure sweep and seeds 1-3 of 1ab0048 read 24.3, 30.7, "
+           "Beetstra's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048 read 24.3, 30.7, "
            "25.0 and 28.6 mm/s. " + drag_magnitude + "Di Felice run at Beetstra's u_mf at eps0 (mu x 1.47) reads "
            "26.2-32.6 mm/s, mean 29.4, as Beetstra at seeds 1-3 (25.0-30.7, mean 28.1): the "
            "magnitude carries Beetstra's offset. Beetstra run at Di Felice's u_mf (mu / 1.47) "
@@ -359,8 +360,8 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       {"rain-down-fit",
        scatter_by_realisations(
            "u_D-intercept-paper-method", "rong", {0.030170444, 0.03312036, 0.02845657, 0.02507834},
-           "rong's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
-           " (closures.json and closure-probes/rain-down-viscosity)",
+           "rong's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
+           " (closure-probes/rain-down-viscosity)",
            drag_magnitude + "Rong's drag at eps0 is 1.13 times Di Felice's: Di Felice run at "
            "Rong's u_mf (mu x 1.13) reads 30.4-36.1 mm/s, mean 34.2, so the magnitude takes 0.8 "
            "mm/s of Rong's offset (mean 28.9 at seeds 1-3). Rong run at Di Felice's u_mf (mu / "
@@ -371,14 +372,14 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       {"rain-down-fit",
        scatter_by_realisations("fit-r2-paper-method", "beetstra",
                                {0.98837122, 0.9172366, 0.9985181, 0.9989379},
-                               "beetstra's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
-                               " (closures.json and closure-probes/rain-down-viscosity)",
+                               "beetstra's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
+                               " (closure-probes/rain-down-viscosity)",
                                "A line through four speeds that scatter from seed to seed.")},
       {"rain-down-fit",
        scatter_by_realisations("fit-r2-paper-method", "rong",
                                {0.95268115, 0.9220269, 0.9934136, 0.9831737},
-                               "rong's seed 1 of the closure sweep and seeds 1-3 of 1ab0048",
-                               " (closures.json and closure-probes/rain-down-viscosity)",
+                               "rong's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
+                               " (closure-probes/rain-down-viscosity)",
                                "A line through four speeds that scatter from seed to seed.")},
       {"rain-down-fit",
        scatter_limited("u_D-intercept-paper-method", {0.040758, 0.034884, 0.041322},
