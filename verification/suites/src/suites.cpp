@@ -129,13 +129,16 @@ scene::Scene build_scene(const CaseSpec& spec, const std::string& closure) {
 // bursts of 0.16-0.43 mm/s where Eq. (7) gives 0.30), and the steady 1D bed forms close-packed
 // rafts below the cell scale (README: the step from steady); the kernel spreads a particle over
 // two cells and the rise is linear.
-/// The rain-downs of one fit pack the same plug until the drop: the first (1.15 u_mf) leaves
-/// its past, the others start from it (CaseSpec::shares_past_with).
-void share_plug_packing(CaseSpec& c, double U_over_umf, const std::string& prefix) {
-  constexpr double first = 1.15;
-  if (U_over_umf == first) c.leaves_past = true;
-  else c.shares_past_with = prefix + str(first);
+/// Cases that run the same past (CaseSpec::shares_past_with): `donor` leaves it, the others
+/// start from it.
+void share_past(CaseSpec& c, const std::string& donor) {
+  if (c.name == donor) c.leaves_past = true;
+  else c.shares_past_with = donor;
 }
+
+/// The rain-downs of one fit pack the same plug until the drop: the first (1.15 u_mf) leaves
+/// its past, the others start from it.
+void share_plug_packing(CaseSpec& c, const std::string& prefix) { share_past(c, prefix + "1.15"); }
 
 CaseSpec glass_column_case() {
   CaseSpec c;
@@ -427,9 +430,7 @@ std::vector<CaseSpec> quick_cases() {
   for (double u2 : {1.5e-3, 0.9e-3}) {
     CaseSpec c = glass_column_case();
     c.name = "glass-step-" + str(u2 * 1e3);
-    // One run to the step for both: the step to 0.9 mm/s starts from the past of the other.
-    if (u2 > 1.2e-3) c.leaves_past = true;
-    else c.shares_past_with = "glass-step-1.5";
+    share_past(c, "glass-step-1.5");  // one run to the step for both
     c.sets = cat({soft_water, short_fall,
                   {"particles.count=1200", "box.width=3.6e-3", "box.height=0.03",
                    "fluid.nx=6", "fluid.ny=50", "fluid.voidage_method=kernel"}});
@@ -485,7 +486,7 @@ std::vector<CaseSpec> quick_cases() {
   for (double f : {1.15, 1.3, 1.45, 1.6}) {
     CaseSpec c = rain_down_case(f);
     c.name = "rain-down-" + str(f);
-    share_plug_packing(c, f, "rain-down-");
+    share_plug_packing(c, "rain-down-");
     v.push_back(c);
   }
   // curve-glass and curve-alumina: the fluidization curve (fluidization_curve_case) of each
@@ -635,9 +636,7 @@ std::vector<CaseSpec> paper_cases() {
   for (double u2 : {0.9e-3, 1.5e-3}) {
     CaseSpec c;
     c.name = "paper-water-step-1.2-" + str(u2 * 1e3);
-    // One run to the step for both: the step to 1.5 mm/s starts from the past of the other.
-    if (u2 < 1.2e-3) c.leaves_past = true;
-    else c.shares_past_with = "paper-water-step-1.2-0.9";
+    share_past(c, "paper-water-step-1.2-0.9");  // one run to the step for both
     c.kind = Kind::column;
     c.scene = "water-glass";
     // Kernel voidage, as the quick columns (exact volumes lock the surface to cell faces).
@@ -693,7 +692,7 @@ std::vector<CaseSpec> paper_cases() {
   for (double f : {1.15, 1.3, 1.45, 1.6, 1.75}) {
     CaseSpec c = rain_down_case(f);
     c.name = "paper-rain-down-" + str(f);
-    share_plug_packing(c, f, "paper-rain-down-");
+    share_plug_packing(c, "paper-rain-down-");
     c.doc = "Fig. 5: rain-down at " + str(f) + " u_mf, Table 2's bed as the plug";
     c.fit_group = "paper-rain-down";
     c.sets = short_fall;
@@ -755,7 +754,7 @@ std::vector<CaseSpec> rain_down_study_cases() {
     for (double f : {1.15, 1.3, 1.45, 1.6}) {
       CaseSpec c = rain_down_case(f);
       c.name = "study-" + g.name + "-" + str(f);
-      share_plug_packing(c, f, "study-" + g.name + "-");
+      share_plug_packing(c, "study-" + g.name + "-");
       c.fit_group = "study-" + g.name;
       c.sets = cat({short_fall,
                     {"particles.count=" + std::to_string(g.count), "box.width=" + str(g.width),
@@ -885,6 +884,20 @@ void read_files(const fs::path& csv_path, const fs::path& fields_path, double t_
   }
 }
 
+/// A run's files in `folder` up to run time t (a resume's own, or a shared past's): the rows,
+/// fields and plug rows into d, and the time series' lines as they were written (returned, to
+/// be written again unchanged).
+std::vector<std::string> read_up_to(const fs::path& folder, double t, Driven& d) {
+  read_files(folder / "timeseries.csv", folder / "fields.csv", t, d);
+  read_plug(folder / "plug.csv", t, d);
+  std::vector<std::string> lines;
+  std::ifstream in(folder / "timeseries.csv");
+  std::string line;
+  std::getline(in, line);  // the header
+  for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k) lines.push_back(line);
+  return lines;
+}
+
 /// The schedule of a case as json (case.json "schedule", case_state.json), and back.
 json schedule_json(const CaseSpec& c) {
   return json{{"t_step", c.t_step},
@@ -989,13 +1002,7 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
     if (ck.contains("eps_ref")) eps_ref = ck.at("eps_ref").get<double>();
     if (ck.contains("schedule")) d.spec = with_schedule(spec_in, ck.at("schedule"));
     // Earlier rows and fields from the files, up to the checkpoint time.
-    read_files(csv_path, fields_path, run.time(), d);
-    std::ifstream in(csv_path);  // ... and those rows as they were written
-    std::string line;
-    std::getline(in, line);
-    for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k)
-      kept_rows.push_back(line);
-    read_plug(fs::path(dir) / "plug.csv", run.time(), d);
+    kept_rows = read_up_to(dir, run.time(), d);
     if (ck.contains("inlet_after_event")) d.inlet_after_event = ck.at("inlet_after_event").get<double>();
   } else {
     d.eps0 = run.packing().eps0;
@@ -1040,13 +1047,7 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
         std::printf("[verify] %s: not starting from the past of %s (%s); running from the start\n",
                     spec.name.c_str(), spec.shares_past_with.c_str(), differs.c_str());
     } else {
-      read_files(past_dir / "timeseries.csv", past_dir / "fields.csv", run.time(), d);
-      std::ifstream in(past_dir / "timeseries.csv");  // ... and those rows as they were written
-      std::string line;
-      std::getline(in, line);
-      for (std::size_t k = 0; k < d.rows.size() && std::getline(in, line); ++k)
-        kept_rows.push_back(line);
-      read_plug(past_dir / "plug.csv", run.time(), d);
+      kept_rows = read_up_to(past_dir, run.time(), d);
       shared_past = {{"case", spec.shares_past_with}, {"t", run.time()},
                      {"dem_steps", run.summary().dem_steps}};
       if (o.verbose)
