@@ -61,6 +61,12 @@ def main():
     checks.append(("closures.json: every failure has an expectation or an open entry",
                    not missing))
     checks.append(("closures.json: all seven closures", len(stored.get("records", {})) == 7))
+    # Issue 13's "expectations exist for all seven closures": an open entry (a failure without
+    # a tested cause) may stand while it is investigated, not in the stored measurement.
+    for o in stored.get("open", []):
+        print(f"     closures.json open: {o.get('closure')} {o.get('record')}")
+    checks.append(("closures.json: no record open (each failure has its expectation)",
+                   not stored.get("open")))
     for label, ok in checks:
         print(("ok   " if ok else "FAIL ") + label)
     return 0 if all(ok for _, ok in checks) else 1

@@ -329,6 +329,58 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
                      {0.0033248, 0.0034852, 0.0031771});
   packed_line_rows("rong", packed_line, {5607.0, 5362.6, 5949.8},
                    {0.0035652, 0.0037425, 0.003369}, {0.0036551, 0.0035678, 0.0033422});
+  // Beetstra's and Wen-Yu's curve-alumina at seeds 1-3 of the current solver (seed 1 the
+  // closure sweep of 2026-12-22, seeds 2-3 760ef2a's binary): only the records whose seeds
+  // straddle the tolerance get a scatter row; Beetstra's u-mf-up fails at all three.
+  rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", {7178.5988, 7049.2223, 7314.6217},
+                                                   packed_line, "beetstra")});
+  rows.push_back({"curve-alumina", scatter_limited("u-mf-down", {0.0027435955, 0.0028293553, 0.0026981251},
+                                                   packed_line, "beetstra")});
+  rows.push_back(
+      {"curve-alumina",
+       bounded_by_realisations(
+           "u-mf-up", "beetstra", {0.0028156737, 0.0028813963, 0.0027677017},
+           "the rising branch's u_mf is the plateau over the packed line's slope, and at seeds 1-3 "
+           "Beetstra's packed slope reads 3.0, 2.5 and 3.4 % below its PBM's (the small walled "
+           "bed's packed line moving with its packing, as Di Felice's 2.6, 2.1 and 3.1 %) while "
+           "its plateau reads 0.5, 1.0 and 0.7 % above the bed's weight: the two add to the "
+           "measured +3.6, +3.6 and +4.2 % (Di Felice's seeds read +2.9 to +3.7 %, "
+           "scatter-limited)")});
+  rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", {4712.5085, 4610.0074, 4826.7639},
+                                                   packed_line, "wen-yu")});
+  rows.push_back({"curve-alumina", scatter_limited("u-mf-up", {0.0042622851, 0.0043865542, 0.0041755118},
+                                                   packed_line, "wen-yu")});
+  rows.push_back({"curve-alumina",
+                  scatter_limited("levels-settled", {0.0091388272, 0.0420176228, 0.0017918329},
+                                  "The re-packing level of this 1200-particle walled bed settles to "
+                                  "0.005 in one realisation of three, as Di Felice's (0.0026, "
+                                  "0.013 and 0.028).", "wen-yu")});
+  // Ergun's 2D glass bed at 4 mm/s and its fall after the step to 0.9 mm/s: seeds 1-3 of the
+  // current solver (as above); Gidaspow is Ergun below eps 0.8 and its seed 1 reads Ergun's
+  // fall to the last bit.
+  rows.push_back(
+      {"glass-2d-4.0",
+       scatter_limited("steady-voidage", {0.70625342, 0.70213955, 0.70891165},
+                       "The 2D bed at 4 mm/s reads below the PBM's uniform eps_eq with its lateral "
+                       "structure, as Gidaspow's (Ergun's drag below eps 0.8; bounded at [0.69, "
+                       "0.72] by its 1D column's 0.735 against 0.7225), Beetstra's and Rong's: "
+                       "Ergun's seeds read -2.25, -2.82 and -1.89 %.", "ergun")});
+  const std::string ergun_fall =
+      "The fall after the step sits on the 5 % tolerance: seeds 1-3 read 5.0, 5.4 and 4.7 % "
+      "slow. The same bed of 600 particles (half the height) reads -0.2705 and -0.2898 mm/s at "
+      "seeds 1-2, no faster, so under Ergun the tall-bed fall that Beetstra shows is not resolved "
+      "at these heights (closure-probes/step-0.9-height).";
+  rows.push_back({"glass-step-0.9",
+                  scatter_limited("surface-speed-from-steady",
+                                  {-0.28490537e-3, -0.28370162e-3, -0.28593440e-3}, ergun_fall,
+                                  "ergun")});
+  rows.push_back(
+      {"glass-step-0.9",
+       scatter_by_realisations("surface-speed-from-steady", "gidaspow",
+                               {-0.28490537e-3, -0.28370162e-3, -0.28593440e-3},
+                               "Ergun's seeds 1-3", "",
+                               ergun_fall + " Gidaspow is Ergun below eps 0.8, which this bed "
+                               "does not reach: its seed 1 reads Ergun's to the last bit.")});
   // The rain-down's intercept under Beetstra and Rong: seed 1 of db4892f's closure sweep (an
   // older solver) and seeds 1-3 of 1ab0048's tree (closure-probes/rain-down-viscosity; seed 1
   // is the sweep of 2026-12-22's), whose probe also holds the runs of the cause.
@@ -347,7 +399,32 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       "Felice; Beetstra's fall slows at a lower height and more; the final voidage passes in "
       "every run; why a tall bed falls slowly is not established "
       "(closure-probes/step-0.9-height)";
+  // Richardson-Zaki's 1D glass curve: the automatic coupling interval is set from the
+  // relaxation time at eps0 and Re = 0 (CoupledRun), and RZ's drag in a packed bed grows with
+  // Re' = Re eps^-n (n = 4.7, eps^-n ~ 44 at eps0), so at the curve's slip its relaxation
+  // time is half that value: dt_cfd reaches 0.27 of the run's least relaxation time, against
+  // 0.11-0.15 for the six other closures (the closure sweep of 2026-12-22).
+  const std::string rz_interval =
+      "Under Richardson-Zaki the automatic coupling interval, set from the relaxation time at "
+      "eps0 and Re = 0, is twice the other closures' (17 DEM steps against 6-10): RZ's packed-bed "
+      "drag grows with Re eps^-n, so at the curve's slip dt_cfd is 0.27 of the run's least "
+      "relaxation time (the others 0.11-0.15). Held over that interval the drag keeps the packed "
+      "bed vibrating (as Di Felice's at 0.2 of its relaxation time, glass_curve_case): at seed 1 the falling branch "
+      "compacts from eps 0.452 to 0.414 while its pressure drop oscillates (levels-settled 0.084, "
+      "u_mf down -6.2 %). The same run at coupling.relaxation_fraction = 0.05 (dt_cfd 0.10 of the "
+      "least relaxation time) re-packs at 0.434 and settles: levels-settled 0.0004, u_mf down "
+      "-2.1 % (closure-probes/rz-curve-interval)";
   const std::vector<std::pair<std::string, Expectation>> more{
+      {"curve-glass",
+       scatter_by_realisations("levels-settled", "richardson-zaki",
+                               {0.08384152799904933, 0.011974980161748056, 0.0011674935691605415},
+                               "seeds 1-3 of richardson-zaki", " (closure-probes/rz-curve-interval)",
+                               rz_interval)},
+      {"curve-glass",
+       scatter_by_realisations("u-mf-down", "richardson-zaki",
+                               {0.0005268077213874439, 0.0004866421361798385, 0.0006563511389601223},
+                               "seeds 1-3 of richardson-zaki", " (closure-probes/rz-curve-interval)",
+                               rz_interval)},
       {"glass-step-0.9",
        bounded_by_realisations("surface-speed-from-steady", "beetstra",
                                {-0.26965647e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},
@@ -370,6 +447,24 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
            "mm/s of Rong's offset (mean 28.9 at seeds 1-3). Rong run at Di Felice's u_mf (mu / "
            "1.13) reads 31.4-32.8 mm/s, mean 31.9: Rong's voidage and Re dependence takes 3.1 "
            "mm/s; the 2.2 mm/s left is within one standard error of the four means' sum (3.4 mm/s).")},
+      // Ergun and Gidaspow: seeds 1-3 of the current solver (seed 1 the closure sweep of
+      // 2026-12-22, seeds 2-3 760ef2a's binary). Both plugs feel Ergun's drag (Gidaspow is
+      // Ergun below eps 0.8), 1.20 times Di Felice's at eps0 (u_mf 3.07 against 3.69 mm/s).
+      {"rain-down-fit",
+       scatter_limited("u_D-intercept-paper-method", {0.035284170, 0.028758259, 0.035944952},
+                       drag_magnitude + "Ergun's drag at eps0 is 1.20 times Di Felice's (Di Felice "
+                       "at 1.13 and 1.25 times read means of 34.2 and 33.0 mm/s); its seeds read "
+                       "35.3, 28.8 and 35.9 mm/s, mean 33.3.", "ergun")},
+      {"rain-down-fit",
+       bounded_by_realisations(
+           "u_D-intercept-paper-method", "gidaspow", {0.030468298, 0.029164926, 0.030524898},
+           "Gidaspow's seeds 1-3 read 30.5, 29.2 and 30.5 mm/s (mean 30.1). " + drag_magnitude +
+           "Gidaspow's plug feels Ergun's drag (Ergun below eps 0.8), 1.20 times Di Felice's at "
+           "eps0, and Ergun's own seeds read 35.3, 28.8 and 35.9 mm/s (mean 33.3, standard error "
+           "2.3): Gidaspow's mean is 1.4 standard errors of the difference below Ergun's, so the "
+           "switch to Wen-Yu above eps 0.8 is not resolved, and its three seeds sit at the low "
+           "end of the plug drag's realisations (Ergun's seed 2). The magnitude takes about 1.5 "
+           "mm/s of its 4.9 mm/s offset from Di Felice's mean.")},
       // The R^2 of the line through the four speeds follows their seed scatter (Di Felice run
       // at Rong's u_mf read 0.962, 0.980 and 0.920 at seeds 1-3).
       {"rain-down-fit",
