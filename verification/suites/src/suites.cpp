@@ -370,14 +370,13 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       "slow. The same bed of 600 particles (half the height) reads -0.2705 and -0.2898 mm/s at "
       "seeds 1-2, no faster, so under Ergun the tall-bed fall that Beetstra shows is not resolved "
       "at these heights (closure-probes/step-0.9-height).";
+  const std::vector<double> ergun_fall_seeds{-0.28490537e-3, -0.28370162e-3, -0.28593440e-3};
   rows.push_back({"glass-step-0.9",
-                  scatter_limited("surface-speed-from-steady",
-                                  {-0.28490537e-3, -0.28370162e-3, -0.28593440e-3}, ergun_fall,
-                                  "ergun")});
+                  scatter_by_realisations("surface-speed-from-steady", "ergun", ergun_fall_seeds,
+                                          "seeds 1-3 of ergun", "", ergun_fall)});
   rows.push_back(
       {"glass-step-0.9",
-       scatter_by_realisations("surface-speed-from-steady", "gidaspow",
-                               {-0.28490537e-3, -0.28370162e-3, -0.28593440e-3},
+       scatter_by_realisations("surface-speed-from-steady", "gidaspow", ergun_fall_seeds,
                                "Ergun's seeds 1-3", "",
                                ergun_fall + " Gidaspow is Ergun below eps 0.8, which this bed "
                                "does not reach: its seed 1 reads Ergun's to the last bit.")});
@@ -416,15 +415,13 @@ std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
       "-2.1 % (closure-probes/rz-curve-interval)";
   const std::vector<std::pair<std::string, Expectation>> more{
       {"curve-glass",
-       scatter_by_realisations("levels-settled", "richardson-zaki",
-                               {0.08384152799904933, 0.011974980161748056, 0.0011674935691605415},
-                               "seeds 1-3 of richardson-zaki", " (closure-probes/rz-curve-interval)",
-                               rz_interval)},
+       scatter_limited("levels-settled",
+                       {0.08384152799904933, 0.011974980161748056, 0.0011674935691605415},
+                       rz_interval, "richardson-zaki")},
       {"curve-glass",
-       scatter_by_realisations("u-mf-down", "richardson-zaki",
-                               {0.0005268077213874439, 0.0004866421361798385, 0.0006563511389601223},
-                               "seeds 1-3 of richardson-zaki", " (closure-probes/rz-curve-interval)",
-                               rz_interval)},
+       scatter_limited("u-mf-down",
+                       {0.0005268077213874439, 0.0004866421361798385, 0.0006563511389601223},
+                       rz_interval, "richardson-zaki")},
       {"glass-step-0.9",
        bounded_by_realisations("surface-speed-from-steady", "beetstra",
                                {-0.26965647e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},

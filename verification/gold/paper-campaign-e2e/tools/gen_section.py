@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """The gold README's section on the end-to-end run, from the run's case.json files and verify.log."""
 import json, re, sys, os, datetime as dt
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare import pieces_records  # noqa: E402
 run = sys.argv[1] if len(sys.argv) > 1 else '/work/campaign/run'
 old = sys.argv[2] if len(sys.argv) > 2 else '/tmp/gold-before'
 t0 = dt.datetime.fromisoformat(open('/work/campaign/started.txt').read().strip().replace('Z', '+00:00'))
@@ -10,7 +12,6 @@ suite_end = os.path.getmtime(os.path.join(run, 'results.json')) if os.path.exist
 def fmt(v):
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 rows = []
-OLD = json.load(open(os.path.join(old, 'results.json')))['cases']
 tot = 0.0
 for name, wall in order:
     cj = json.load(open(os.path.join(run, 'cases', name, 'case.json')))
@@ -18,7 +19,7 @@ for name, wall in order:
     sp = r.get('shared_past')
     src = (f"the past of {sp.get('case', '?')}" if isinstance(sp, dict) else
            ('the cached bed' if r.get('packed_bed_from_cache') else 'its own packing'))
-    o = {x['name']: x for x in OLD if x['name'].startswith(name + '/')}
+    o = pieces_records(old, name)
     same = sum(1 for x in cj['records'] if x['name'] in o and o[x['name']]['measured'] == x['measured'])
     moved = [abs(x['measured'] - o[x['name']]['measured']) / abs(o[x['name']]['measured'])
              for x in cj['records'] if x['name'] in o and o[x['name']]['measured'] not in (0, x['measured'])]

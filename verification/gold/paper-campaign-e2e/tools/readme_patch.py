@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Put the end-to-end run's section at the top of the gold README (after integrate.sh)."""
-import subprocess, sys
+import json, subprocess, sys
 p = '/work/main/verification/gold/paper-campaign/README.md'
 s = open(p).read()
 table = subprocess.run(['/work/campaign/gen_section.py'], capture_output=True, text=True).stdout
 wall = sys.argv[1]  # e.g. "10350 s (2.88 h)"
 end = sys.argv[2]   # e.g. "14:26:05"
+runs = json.load(open('/work/campaign/run/results.json'))['runs'].values()
+ratios = [r['estimated_wall_s'] / r['wall_s'] for r in runs if r.get('estimated_wall_s')]
 head_old = s[:s.index("- `results.json`")]
 head_new = f"""# The paper campaign (issue 14): all 21 cases, run end to end
 
@@ -31,7 +33,7 @@ section = f"""## The end-to-end run (2026-12-22)
   0.2 % (the voidage weights and pressure solver of ce9e1e7 came after the air pieces, 4f3ac3c
   and d086122); no verdict changed.
 - The estimates (`scene_costs` in suites.cpp: 43 ns per particle-step for the water bed, 34.5 for
-  the air bed, from older binaries) run 1.0-1.6 times the measured walls.
+  the air bed, from older binaries) run {min(ratios):.2f}-{max(ratios):.2f} times the measured walls.
 
 The table and sections below describe the pieces this run replaced (the binaries, dates and
 walls of their first runs) and the probes that test the findings; their numbers are the pieces',
