@@ -100,6 +100,19 @@ def embed(path, caption, alt):
 # --- 1. Header ---------------------------------------------------------------------------
 
 
+def campaign_text(campaign):
+    """The run that produced a folder's cases (results.json's campaign block), in words."""
+    if not isinstance(campaign, dict) or not isinstance(campaign.get("wall_s"), (int, float)):
+        return "not recorded"
+    text = f"{rd.fmt_seconds(campaign['wall_s'])} of wall"
+    for key, label in (("commit", "commit"), ("jobs", "jobs"), ("started_utc", "started")):
+        if campaign.get(key) is not None:
+            text += f", {label} {campaign[key]}"
+    if campaign.get("resumes"):
+        text += f", resumed {campaign['resumes']} time(s)"
+    return text
+
+
 def section_header(results, directory):
     """Suite, commit, date, closure, wall time, counts and the run-metadata table."""
     counts = rd.record_counts(results)
@@ -112,7 +125,9 @@ def section_header(results, directory):
             ("commit", results.get("commit")),
             ("report written", written),
             ("closure", results.get("closure")),
-            ("total wall time", rd.fmt_seconds(results.get("wall_s"))),
+            ("total wall time", rd.fmt_seconds(results.get("wall_s"))
+             + (" (a rescore of stored cases)" if results.get("rescored") else "")),
+            ("the run that produced the cases", campaign_text(results.get("campaign"))),
             ("jobs", results.get("jobs")),
             ("records", f"{counts['total']} records: {counts['passed']} pass as expected, "
                         f"{counts['expected_failures']} expected failures, "
@@ -271,9 +286,17 @@ def section_cost(results, directory):
                      ("num", esc(rd.fmt_number(wall))), ("num", esc(rd.fmt_number(ns))),
                      ("num", esc(rd.fmt_number(est) if est is not None else "-")),
                      ("num", esc(rd.fmt_number(wall / est) if wall and est else "-"))])
-    rows.append([("case", "<b>all</b>"), ("num", ""), ("num", ""), ("num", ""), ("num", ""),
+    rows.append([("case", "<b>all</b> (the sum of the cases)"), ("num", ""), ("num", ""),
+                 ("num", ""), ("num", ""),
                  ("num", esc(rd.fmt_number(total_wall))), ("num", ""),
                  ("num", esc(rd.fmt_number(total_est) if total_est else "-")), ("num", "")])
+    campaign = results.get("campaign")
+    if isinstance(campaign, dict) and isinstance(campaign.get("wall_s"), (int, float)):
+        jobs = campaign.get("jobs")
+        rows.append([("case", "<b>the run's wall</b>" + (f" ({esc(jobs)} at a time)" if jobs else "")),
+                     ("num", ""), ("num", ""), ("num", ""), ("num", ""),
+                     ("num", esc(rd.fmt_number(float(campaign["wall_s"])))), ("num", ""),
+                     ("num", ""), ("num", "")])
     parts.append("<p>Wall seconds per case as measured (packing included, each case on its "
                  "own core or sharing it, as it ran) and as estimated from its particle-steps "
                  "at the cost per particle-step of its scene (below; packing not included; only "

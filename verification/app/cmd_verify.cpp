@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -74,6 +75,37 @@ std::string last_line_with(const fs::path& p, const std::string& key) {
   while (std::getline(f, line))
     if (line.find(key) != std::string::npos) last = line;
   return last;
+}
+
+/// The current time as ISO 8601 UTC, to the second.
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+/// The run that produced a results folder, from its results.json: its `campaign` block, or, for
+/// a results.json written before the block existed, its own wall if it ran the cases (at least
+/// the longest case's wall: a rescore's wall is seconds). Null when neither says.
+json campaign_of(const json& results) {
+  if (results.contains("campaign") && results.at("campaign").is_object())
+    return results.at("campaign");
+  if (results.value("rescored", false) || !results.contains("wall_s") ||
+      !results.at("wall_s").is_number())
+    return nullptr;
+  double longest = 0.0;
+  if (results.contains("runs"))
+    for (const auto& [name, run] : results.at("runs").items())
+      if (run.contains("wall_s") && run.at("wall_s").is_number())
+        longest = std::max(longest, run.at("wall_s").get<double>());
+  const double wall = results.at("wall_s").get<double>();
+  if (longest <= 0.0 || wall < longest) return nullptr;
+  return {{"wall_s", wall}, {"commit", results.value("commit", json())},
+          {"jobs", results.value("jobs", json())}, {"executor", results.value("executor", json())},
+          {"started_utc", nullptr}, {"resumes", nullptr}};
 }
 
 int run_one(const VerifyOptions& o) {
@@ -231,6 +263,7 @@ int run_suite(const VerifyOptions& o) {
       }
     }
   }
+  json earlier_campaign;  // the run that produced the folder's cases, kept by --rescore
   if (o.rescore || o.resume) {  // the folder must hold this suite's results, if any
     const fs::path rj = fs::path(o.out) / "results.json";
     if (fs::exists(rj)) {
@@ -246,6 +279,7 @@ int run_suite(const VerifyOptions& o) {
         throw std::invalid_argument("fluidbed verify: " + std::string(o.rescore ? "--rescore" : "--resume") +
                                     " --suite " + o.suite + ": " + o.out + " holds suite '" + was +
                                     "'; give that suite or another --out");
+      earlier_campaign = campaign_of(old);
     }
   }
   const fs::path out = o.out;
@@ -271,6 +305,7 @@ int run_suite(const VerifyOptions& o) {
   VerifyOptions co = o;
   if (co.checkpoint_every < 0) co.checkpoint_every = o.suite == "paper" ? 600.0 : 0.0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::string started_utc = utc_now();
   std::vector<const v::CaseSpec*> todo;
   for (const auto& c : cases) {
     if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
@@ -392,11 +427,27 @@ int run_suite(const VerifyOptions& o) {
     if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The campaign: the wall of the run that produced the cases. A rescore keeps the earlier
+  // run's; a resume adds its own wall to it; a fresh run is its own campaign.
+  json campaign;
+  if (o.rescore) {
+    campaign = earlier_campaign;
+  } else {
+    campaign = {{"wall_s", wall}, {"commit", fluidbed::solver::commit()}, {"jobs", jobs},
+                {"executor", executor->name()}, {"started_utc", started_utc}, {"resumes", 0}};
+    if (o.resume && earlier_campaign.is_object()) {
+      campaign["wall_s"] = earlier_campaign.value("wall_s", 0.0) + wall;
+      campaign["started_utc"] = earlier_campaign.value("started_utc", json());
+      campaign["resumes"] = earlier_campaign.value("resumes", 0) + 1;
+    }
+  }
   json res{{"schema_version", 1},  // reports/report_data.py validates against it
            {"suite", o.suite},
            {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
            {"commit", fluidbed::solver::commit()},
            {"wall_s", wall},
+           {"rescored", o.rescore},
+           {"campaign", campaign},
            {"jobs", jobs},
            {"executor", executor->name()},
            {"passed", passed},

@@ -12,7 +12,8 @@ verdict (pass, expected) differs from the stored results.json, or whose measured
 moved by more than 1e-9 relative, is a problem: a change to scoring or to the PBM that alters a
 paper verdict fails here. Then the check is shown to bite: the same rescore of a copy whose
 paper-air-5 time series reads its voidage 3 % high must turn that steady-voidage record (2 %
-tolerance) into a failure. Exit status 1 on any problem.
+tolerance) into a failure. The gold's `campaign` (the wall and commit of the run that produced
+the cases) must be recorded and survive the rescore. Exit status 1 on any problem.
 """
 import argparse
 import csv
@@ -85,6 +86,11 @@ def main():
         shutil.copytree(a.gold, copy)
         now = rescore(a.fluidbed, copy, cases)
         problems = compare(stored, now)
+        # The campaign's wall (the run that produced the cases) must survive the rescore.
+        if stored.get("campaign") != now.get("campaign"):
+            problems.append(f"campaign {stored.get('campaign')!r} stored, {now.get('campaign')!r} now")
+        elif not isinstance(stored.get("campaign"), dict):
+            problems.append("the gold records no campaign (the run that produced its cases)")
         print(f"paper gold: {len(cases)} cases, {len(now['cases'])} records rescored, "
               f"{len(problems)} problem(s)")
         for p in problems:

@@ -654,9 +654,10 @@ const std::string& paper_air_walls_cause() {
   static const std::string cause =
       "the side walls: the same bed periodic across the width (no side walls; the gold's "
       "probes/paper-air-7-periodic and paper-air-7-periodic-seed2) reads homogeneous at seeds "
-      "1 and 2, 0 rising tracks each, against 6 and 3 with walls (2 are needed), though its "
-      "voids are as frequent (in 63 and 61 % of the snapshots, against 73 and 59 %) and its "
-      "cell spread as large (std 0.045 and 0.047, against 0.040 and 0.045); both walled seeds "
+      "1 and 2, 0 rising tracks each, against 2 and 3 with walls (2 are needed; 6 in an earlier "
+      "run of seed 1, before ce9e1e7's last-bit changes), though its voids are as frequent (in "
+      "63 and 61 % of the snapshots, against 54 and 59 %) and its cell spread as large (std "
+      "0.045 and 0.047, against 0.044 and 0.045); both walled seeds "
       "bubble, hence the bound; how the walls turn the voids "
       "into rising tracks, and why the paper's walled bed stayed homogeneous up to 9 mm/s, is "
       "not known";
