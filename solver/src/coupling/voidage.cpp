@@ -129,6 +129,7 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   // Every slot is written below (the unused ones as cell 0, weight 0): no clearing pass.
   cell_.resize(n * slots_);
   weight_.resize(n * slots_);
+  used_.resize(n);
   // Blocks of particles, each in an instruction-set clone (the weights of a particle depend on
   // it alone, so neither the blocks nor the threads change a bit).
   constexpr std::size_t block = 256;
@@ -165,7 +166,65 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   const std::size_t base = i * slots_;
   std::fill(cell_.begin() + std::ptrdiff_t(base), cell_.begin() + std::ptrdiff_t(base + slots_), 0);
   std::fill(weight_.begin() + std::ptrdiff_t(base), weight_.begin() + std::ptrdiff_t(base + slots_), 0.0);
+  used_[i] = 0;
   if (n_cols <= 0 || n_rows <= 0) return;
+  // Face c (r) of the particle's cells relative to its centre, as the general path below sets it.
+  const auto x_face = [&](int c) {
+    const int ii = i_first + c;
+    if (!grid_.periodic_x && c == 0 && ii == 0) return -R;
+    if (!grid_.periodic_x && c == n_cols && ii - 1 == grid_.nx - 1) return R;
+    return ii * dx - xi;
+  };
+  const auto y_face = [&](int r) {
+    const int jj = j_lo + r;
+    if (r == 0 && jj == 0) return -R;
+    if (r == n_rows && jj - 1 == grid_.ny - 1) return R;
+    return jj * dy - yi;
+  };
+  const auto cell_x = [&](int c) {  // the cell index of column c (periodic images folded)
+    const int ii = i_first + c;
+    int cell_i = ii < 0 ? ii + grid_.nx : ii >= grid_.nx ? ii - grid_.nx : ii;
+    if (cell_i < 0 || cell_i >= grid_.nx) cell_i = ((ii % grid_.nx) + grid_.nx) % grid_.nx;
+    return cell_i;
+  };
+  // The common cases in closed form, with the values the general path computes (the same
+  // branches of quadrant_volume_inline taken, the same operations in the same order, so the same
+  // bits): a sphere inside one cell (weight V/V), or cut by one face only, x or y (V - S and S,
+  // S the segment beyond the face). Every other case takes the general path.
+  if (n_cols + n_rows == 2 || n_cols + n_rows == 3) {
+    const double x0 = x_face(0), x1 = x_face(1), y0 = y_face(0), y1 = y_face(1);
+    const double V = segment_above(R, -R);  // Q(a <= -R, b <= -R): the whole sphere
+    if (n_cols == 1 && n_rows == 1 && x0 <= -R && x1 >= R && y0 <= -R && y1 >= R) {
+      cell_[base] = j_lo * grid_.nx + cell_x(0);
+      weight_[base] = V * (1.0 / V);
+      used_[i] = 1;
+      return;
+    }
+    if (n_cols == 2 && n_rows == 1 && x0 <= -R && x1 > -R && x1 < R && x_face(2) >= R &&
+        y0 <= -R && y1 >= R) {
+      const double S = segment_above(R, x1);  // Q(x1, y0 <= -R)
+      const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
+      const double inv_total = 1.0 / ((0.0 + v0) + v1);
+      cell_[base] = j_lo * grid_.nx + cell_x(0);
+      cell_[base + 1] = j_lo * grid_.nx + cell_x(1);
+      weight_[base] = v0 * inv_total;
+      weight_[base + 1] = v1 * inv_total;
+      used_[i] = 2;
+      return;
+    }
+    if (n_cols == 1 && n_rows == 2 && x0 <= -R && x1 >= R && y0 <= -R && y1 > -R && y1 < R &&
+        y_face(2) >= R) {
+      const double S = segment_above(R, y1);  // Q(x0 <= -R, y1)
+      const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
+      const double inv_total = 1.0 / ((0.0 + v0) + v1);
+      cell_[base] = j_lo * grid_.nx + cell_x(0);
+      cell_[base + 1] = (j_lo + 1) * grid_.nx + cell_x(0);
+      weight_[base] = v0 * inv_total;
+      weight_[base + 1] = v1 * inv_total;
+      used_[i] = 2;
+      return;
+    }
+  }
   // Cell faces relative to the centre. Neighbouring cells share a face, so each quadrant volume
   // Q(x_a, y_b) at a face corner is computed once and reused by the up to four cells around it
   // (the same arguments and the same inclusion-exclusion order as sphere_box_volume: same bits).
@@ -222,6 +281,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   }
   const double inv_total = 1.0 / total;  // normalised: the weights sum to 1 to round-off
   for (std::size_t s = 0; s < k; ++s) weight_[base + s] *= inv_total;
+  used_[i] = static_cast<std::uint32_t>(k);
 }
 
 [[gnu::always_inline]] inline void CellWeights::kernel_weights(std::size_t i, double xi,
@@ -253,6 +313,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     cell_[base + k] = 0;
     weight_[base + k] = 0.0;
   }
+  used_[i] = kernel_slots;
 }
 
 int CellWeights::voidage(std::span<const double> radius, double eps_floor, double eps_ceiling,

@@ -144,6 +144,53 @@ TEST_CASE("exact weights: solid volume conserved and continuous in position", "[
   CHECK(a.at_particle(0, ind) == Approx(0.5).margin(1e-4));  // centred on the face: half each
 }
 
+TEST_CASE("exact weights: the closed-form cases equal the inclusion-exclusion to the bit", "[voidage]") {
+  // CellWeights takes a sphere inside one cell, or cut by one face, in closed form; the general
+  // path (and sphere_box_volume) by inclusion-exclusion over quadrant volumes. Reference: each
+  // touched cell's sphere_box_volume, clipped at 0, normalised by their sum in column-major order,
+  // as the general path does. Interior particles of the paper's water grid, so every case occurs:
+  // inside one cell, cut by an x face, by a y face, by both.
+  const CellGrid grid{36, 100, 0.018, 0.08, 2e-4, false};
+  const double R = 1e-4, dx = grid.dx(), dy = grid.dy();
+  CellWeights w(grid, VoidageMethod::exact, R);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(2 * dx, grid.width - 2 * dx), uy(2 * dy, grid.height - 2 * dy);
+  const int n = 20000;
+  std::vector<double> x(n), y(n), r(n, R);
+  for (int i = 0; i < n; ++i) x[i] = ux(rng), y[i] = uy(rng);
+  // Exactly on faces and at face distance R too (the closed forms' boundaries).
+  x[0] = 5 * dx + R, y[0] = 7.5 * dy;
+  x[1] = 5 * dx - R, y[1] = 7 * dy + R;
+  x[2] = 5.5 * dx, y[2] = 7 * dy;
+  w.update(x, y, r);
+  std::vector<double> ind(static_cast<std::size_t>(grid.cells()), 0.0);
+  int mismatches = 0, cut = 0;
+  for (int i = 0; i < n; ++i) {
+    const int i0 = static_cast<int>(std::floor((x[i] - R) / dx)), i1 = static_cast<int>(std::floor((x[i] + R) / dx));
+    const int j0 = static_cast<int>(std::floor((y[i] - R) / dy)), j1 = static_cast<int>(std::floor((y[i] + R) / dy));
+    std::vector<double> v;
+    double total = 0.0;
+    for (int ii = i0; ii <= i1; ++ii)
+      for (int jj = j0; jj <= j1; ++jj) {
+        const double vc = std::max(0.0, sphere_box_volume(R, ii * dx - x[i], (ii + 1) * dx - x[i],
+                                                          jj * dy - y[i], (jj + 1) * dy - y[i]));
+        v.push_back(vc);
+        total += vc;
+      }
+    cut += v.size() > 1;
+    std::size_t k = 0;
+    for (int ii = i0; ii <= i1; ++ii)
+      for (int jj = j0; jj <= j1; ++jj, ++k) {
+        const std::size_t c = static_cast<std::size_t>(jj * grid.nx + ii);
+        ind[c] = 1.0;
+        mismatches += w.at_particle(static_cast<std::size_t>(i), ind) != v[k] * (1.0 / total);
+        ind[c] = 0.0;
+      }
+  }
+  CHECK(cut > n / 2);  // the face cases are exercised (about 55 % of random positions)
+  CHECK(mismatches == 0);
+}
+
 TEST_CASE("exact weights in a 1D column: spherical segments", "[voidage]") {
   const CellGrid grid{1, 10, 0.002, 0.01, 2e-4, true};
   const double R = 1e-4, dy = grid.dy();

@@ -25,6 +25,7 @@
 #include <array>
 #include <span>
 #include <string_view>
+#include <cstdint>
 #include <vector>
 
 namespace fluidbed::coupling {
@@ -62,13 +63,13 @@ class CellWeights {
   double at_particle(std::size_t i, std::span<const double> cell_field) const {
     double s = 0.0;
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0; k < slots_; ++k) s += weight_[base + k] * cell_field[cell_[base + k]];
+    for (std::size_t k = 0, n = used_[i]; k < n; ++k) s += weight_[base + k] * cell_field[cell_[base + k]];
     return s;
   }
   /// cell_field_c += w_ic value for every slot of particle i.
   void spread(std::size_t i, double value, std::span<double> cell_field) const {
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0; k < slots_; ++k) cell_field[cell_[base + k]] += weight_[base + k] * value;
+    for (std::size_t k = 0, n = used_[i]; k < n; ++k) cell_field[cell_[base + k]] += weight_[base + k] * value;
   }
 
   /// at_particle of several cell fields in one pass over the particle's slots (the same sums,
@@ -78,7 +79,7 @@ class CellWeights {
                                     const std::array<std::span<const double>, N>& fields) const {
     std::array<double, N> out{};
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0; k < slots_; ++k) {
+    for (std::size_t k = 0, n = used_[i]; k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       for (std::size_t f = 0; f < N; ++f) out[f] += w * fields[f][c];
@@ -90,7 +91,7 @@ class CellWeights {
   void spread(std::size_t i, const std::array<double, N>& values,
               const std::array<std::span<double>, N>& fields) const {
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0; k < slots_; ++k) {
+    for (std::size_t k = 0, n = used_[i]; k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * values[f];
@@ -114,6 +115,9 @@ class CellWeights {
   int span_x_, span_y_;  ///< cells a sphere can touch per direction
   std::vector<int> cell_;
   std::vector<double> weight_;
+  /// Slots in use per particle: the slots after them hold weight 0 (cell 0), which the sums
+  /// above skip (adding w = 0 changes no value, so the bits are those of every slot).
+  std::vector<std::uint32_t> used_;
 };
 
 /// Volume of the part of a sphere (centre height y_c, radius R) between the planes y = a and
