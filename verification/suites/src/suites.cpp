@@ -678,8 +678,8 @@ std::vector<CaseSpec> paper_cases() {
   // the stability check's bed bound omega*dt 1.63 against the limit 1.94), then 43 ns per
   // particle-step coupled (fluid 26 %: the fluid step stays at 0.2 tau_p = 9.5e-5 s, now 19 DEM
   // steps), 130 s of wall per simulated s: about 30-35 min per velocity and 65 min per step,
-  // 4.3 h of core time for the six (2.2 h on two cores). The whole runs of 0.9 and 1.2 mm/s
-  // measured 52-78 min of one core each (63-95 ns per particle-step; the gold README).
+  // 4.3 h of core time for the six (2.2 h on two cores). In the gold's end-to-end run (760ef2a,
+  // two at a time) the steady cases took 1518-2139 s each (the gold README).
   // Steady voidage at seeds 1 (the gold run) and 2 (the gold's probes/paper-water-*-seed2) of
   // the beds whose 2D fluid's lateral structure holds them below eps_eq: at 1.5 and 4 mm/s both
   // seeds fail (bounded expected failures); at 1.2 mm/s one fails and one passes (scatter).
@@ -758,7 +758,7 @@ std::vector<CaseSpec> paper_cases() {
   for (double U : {4.5e-3, 5.0e-3, 5.5e-3, 6.0e-3, 6.5e-3, 7.0e-3, 9.0e-3, 12.0e-3}) {
     CaseSpec c;
     c.name = "paper-air-" + str(U * 1e3);
-    if (U == 7.0e-3)  // seeds 1 and 2 bubble by the detector (6 and 3 rising tracks)
+    if (U == 7.0e-3)  // seeds 1 and 2 bubble by the detector (2 and 3 rising tracks)
       c.expected = {bounded_failure("regime-bubbling", "difelice", 1, 1, paper_air_walls_cause())};
     c.kind = Kind::regime;
     c.scene = "alumina-air";
