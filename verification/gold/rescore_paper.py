@@ -13,7 +13,9 @@ moved by more than 1e-9 relative, is a problem: a change to scoring or to the PB
 paper verdict fails here. Then the check is shown to bite: the same rescore of a copy whose
 paper-air-5 time series reads its voidage 3 % high must turn that steady-voidage record (2 %
 tolerance) into a failure. The gold's `campaign` (the wall and commit of the run that produced
-the cases) must be recorded and survive the rescore. Exit status 1 on any problem.
+the cases) must be recorded and survive the rescore; a results.json from before that block gives
+its wall as the campaign's only where it is at least the longest case's (a rescore's seconds are
+not a campaign). Exit status 1 on any problem.
 """
 import argparse
 import csv
@@ -96,6 +98,24 @@ def main():
         for p in problems:
             print("PROBLEM: " + p)
         failures += len(problems)
+
+        # A results.json from before the campaign block: its wall is the campaign's only where it
+        # ran the cases (at least the longest case's wall), never a rescore's seconds.
+        longest = max(r["wall_s"] for r in stored["runs"].values())
+        for wall, want in ((2.0, None), (longest + 1.0, longest + 1.0)):
+            legacy = os.path.join(tmp, f"legacy-{wall:g}")
+            shutil.copytree(a.gold, legacy)
+            old = dict(stored, wall_s=wall)
+            old.pop("campaign", None)
+            old.pop("rescored", None)
+            with open(os.path.join(legacy, "results.json"), "w", encoding="utf-8") as f:
+                json.dump(old, f)
+            got = rescore(a.fluidbed, legacy, cases).get("campaign")
+            got_wall = got.get("wall_s") if isinstance(got, dict) else None
+            ok = got_wall == want
+            print(("ok   " if ok else "FAIL ") + f"an older results.json of wall {wall:g} s gives "
+                  f"campaign wall {got_wall!r} (expected {want!r})")
+            failures += not ok
 
         # The check bites: paper-air-5's voidage read 3 % high must fail its 2 % tolerance.
         shifted = os.path.join(tmp, "shifted")
