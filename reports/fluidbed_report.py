@@ -110,6 +110,8 @@ def campaign_text(campaign):
             text += f", {label} {campaign[key]}"
     if campaign.get("resumes"):
         text += f", resumed {campaign['resumes']} time(s)"
+    if campaign.get("wall_complete") is False:
+        text += " (an interrupted part's wall not recorded)"
     return text
 
 

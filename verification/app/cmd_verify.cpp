@@ -105,7 +105,7 @@ json campaign_of(const json& results) {
   if (longest <= 0.0 || wall < longest) return nullptr;
   return {{"wall_s", wall}, {"commit", results.value("commit", json())},
           {"jobs", results.value("jobs", json())}, {"executor", results.value("executor", json())},
-          {"started_utc", nullptr}, {"resumes", nullptr}};
+          {"started_utc", nullptr}, {"resumes", nullptr}, {"wall_complete", true}};
 }
 
 int run_one(const VerifyOptions& o) {
@@ -428,17 +428,29 @@ int run_suite(const VerifyOptions& o) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The campaign: the wall of the run that produced the cases. A rescore keeps the earlier
-  // run's; a resume adds its own wall to it; a fresh run is its own campaign.
+  // run's; a resume adds its own wall to the earlier invocations' (wall_complete false where an
+  // interrupted invocation wrote no results.json, so its wall is not known); a fresh run is its
+  // own campaign.
   json campaign;
   if (o.rescore) {
     campaign = earlier_campaign;
   } else {
     campaign = {{"wall_s", wall}, {"commit", fluidbed::solver::commit()}, {"jobs", jobs},
-                {"executor", executor->name()}, {"started_utc", started_utc}, {"resumes", 0}};
-    if (o.resume && earlier_campaign.is_object()) {
-      campaign["wall_s"] = earlier_campaign.value("wall_s", 0.0) + wall;
-      campaign["started_utc"] = earlier_campaign.value("started_utc", json());
-      campaign["resumes"] = earlier_campaign.value("resumes", 0) + 1;
+                {"executor", executor->name()}, {"started_utc", started_utc}, {"resumes", 0},
+                {"wall_complete", !o.resume}};
+    if (o.resume) {
+      const auto number_or = [&](const char* key, double fallback) {
+        return earlier_campaign.is_object() && earlier_campaign.contains(key) &&
+                       earlier_campaign.at(key).is_number()
+                   ? earlier_campaign.at(key).get<double>()
+                   : fallback;
+      };
+      campaign["resumes"] = static_cast<int>(number_or("resumes", 0.0)) + 1;
+      if (earlier_campaign.is_object()) {
+        campaign["wall_s"] = number_or("wall_s", 0.0) + wall;
+        campaign["started_utc"] = earlier_campaign.value("started_utc", json());
+        campaign["wall_complete"] = earlier_campaign.value("wall_complete", false);
+      }
     }
   }
   json res{{"schema_version", 1},  // reports/report_data.py validates against it

@@ -76,6 +76,30 @@ def main():
           r.stderr.strip())
     if not ok:
         problems.append("rescore")
+    # The campaign block (results.json): a fresh run's wall; a --resume adds its own and counts
+    # itself; a --rescore keeps it as it was; a resume with no earlier results.json (the run
+    # was killed before writing one) cannot know the lost wall: wall_complete false.
+    camp = os.path.join(work, "campaign")
+    def campaign(*extra):
+        subprocess.run([exe, "verify", "--suite", "extremes", "--only", "dt-beyond-limit",
+                        "--out", camp, *extra], capture_output=True, text=True, timeout=120)
+        with open(os.path.join(camp, "results.json")) as f:
+            return json.load(f)["campaign"]
+    first = campaign()
+    resumed = campaign("--resume")
+    rescored = campaign("--rescore")
+    os.remove(os.path.join(camp, "results.json"))
+    lost = campaign("--resume")
+    checks = [("fresh", first["resumes"] == 0 and first["wall_complete"] is True),
+              ("resume", resumed["resumes"] == 1 and resumed["wall_s"] > first["wall_s"]
+               and resumed["started_utc"] == first["started_utc"] and resumed["wall_complete"]),
+              ("rescore", rescored == resumed),
+              ("lost wall", lost["resumes"] == 1 and lost["wall_complete"] is False)]
+    for name, ok in checks:
+        print(("ok   " if ok else "FAIL ") + f"campaign after {name}" +
+              ("" if ok else f": {first} {resumed} {rescored} {lost}"))
+        if not ok:
+            problems.append("campaign " + name)
     print(f"{len(problems)} failed")
     return 1 if problems else 0
 

@@ -168,7 +168,8 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   std::fill(weight_.begin() + std::ptrdiff_t(base), weight_.begin() + std::ptrdiff_t(base + slots_), 0.0);
   used_[i] = 0;
   if (n_cols <= 0 || n_rows <= 0) return;
-  // Face c (r) of the particle's cells relative to its centre, as the general path below sets it.
+  // Face c (r) of the particle's cells relative to its centre. Non-periodic: the outermost cells
+  // extend to the walls (a sphere never crosses them), so their outer faces are at -R and R.
   const auto x_face = [&](int c) {
     const int ii = i_first + c;
     if (!grid_.periodic_x && c == 0 && ii == 0) return -R;
@@ -181,8 +182,9 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     if (r == n_rows && jj - 1 == grid_.ny - 1) return R;
     return jj * dy - yi;
   };
-  const auto cell_x = [&](int c) {  // the cell index of column c (periodic images folded)
+  const auto cell_x = [&](int c) {  // the cell index of column c
     const int ii = i_first + c;
+    // Periodic images: one box width off at most unless the sphere is wider than the box.
     int cell_i = ii < 0 ? ii + grid_.nx : ii >= grid_.nx ? ii - grid_.nx : ii;
     if (cell_i < 0 || cell_i >= grid_.nx) cell_i = ((ii % grid_.nx) + grid_.nx) % grid_.nx;
     return cell_i;
@@ -200,35 +202,32 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
       used_[i] = 1;
       return;
     }
-    if (n_cols == 2 && n_rows == 1 && x0 <= -R && x1 > -R && x1 < R && x_face(2) >= R &&
-        y0 <= -R && y1 >= R) {
-      const double S = segment_above(R, x1);  // Q(x1, y0 <= -R)
+    // One face at distance a inside the sphere: V - S below it and S beyond, S = Q(a, -R) the
+    // segment (the general path's c-major order: the first cell, then the one beyond the face).
+    const auto two_cells = [&](double a, int cell_a, int cell_b) {
+      const double S = segment_above(R, a);
       const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
       const double inv_total = 1.0 / ((0.0 + v0) + v1);
-      cell_[base] = j_lo * grid_.nx + cell_x(0);
-      cell_[base + 1] = j_lo * grid_.nx + cell_x(1);
+      cell_[base] = cell_a;
+      cell_[base + 1] = cell_b;
       weight_[base] = v0 * inv_total;
       weight_[base + 1] = v1 * inv_total;
       used_[i] = 2;
+    };
+    if (n_cols == 2 && n_rows == 1 && x0 <= -R && x1 > -R && x1 < R && x_face(2) >= R &&
+        y0 <= -R && y1 >= R) {
+      two_cells(x1, j_lo * grid_.nx + cell_x(0), j_lo * grid_.nx + cell_x(1));
       return;
     }
     if (n_cols == 1 && n_rows == 2 && x0 <= -R && x1 >= R && y0 <= -R && y1 > -R && y1 < R &&
         y_face(2) >= R) {
-      const double S = segment_above(R, y1);  // Q(x0 <= -R, y1)
-      const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
-      const double inv_total = 1.0 / ((0.0 + v0) + v1);
-      cell_[base] = j_lo * grid_.nx + cell_x(0);
-      cell_[base + 1] = (j_lo + 1) * grid_.nx + cell_x(0);
-      weight_[base] = v0 * inv_total;
-      weight_[base + 1] = v1 * inv_total;
-      used_[i] = 2;
+      two_cells(y1, j_lo * grid_.nx + cell_x(0), (j_lo + 1) * grid_.nx + cell_x(0));
       return;
     }
   }
   // Cell faces relative to the centre. Neighbouring cells share a face, so each quadrant volume
   // Q(x_a, y_b) at a face corner is computed once and reused by the up to four cells around it
   // (the same arguments and the same inclusion-exclusion order as sphere_box_volume: same bits).
-  // Non-periodic: the outermost cells extend to the walls (a sphere never crosses them).
   constexpr int max_stack_faces = 8;
   std::array<double, max_stack_faces> xs_stack, ys_stack;  // written before read: no zeroing
   std::array<double, max_stack_faces * max_stack_faces> q_stack;
@@ -242,18 +241,8 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   double* xs = on_stack ? xs_stack.data() : xs_heap.data();
   double* ys = on_stack ? ys_stack.data() : ys_heap.data();
   double* q = on_stack ? q_stack.data() : q_heap.data();
-  for (int c = 0; c <= n_cols; ++c) {
-    const int ii = i_first + c;
-    xs[c] = ii * dx - xi;
-    if (!grid_.periodic_x && c == 0 && ii == 0) xs[c] = -R;
-    if (!grid_.periodic_x && c == n_cols && ii - 1 == grid_.nx - 1) xs[c] = R;
-  }
-  for (int r = 0; r <= n_rows; ++r) {
-    const int jj = j_lo + r;
-    ys[r] = jj * dy - yi;
-    if (r == 0 && jj == 0) ys[r] = -R;
-    if (r == n_rows && jj - 1 == grid_.ny - 1) ys[r] = R;
-  }
+  for (int c = 0; c <= n_cols; ++c) xs[c] = x_face(c);
+  for (int r = 0; r <= n_rows; ++r) ys[r] = y_face(r);
   const int q_stride = n_rows + 1;
   for (int c = 0; c <= n_cols; ++c)
     for (int r = 0; r <= n_rows; ++r) q[c * q_stride + r] = quadrant_volume_inline(R, xs[c], ys[r]);
@@ -261,10 +250,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   std::size_t k = 0;
   double total = 0.0;
   for (int c = 0; c < n_cols; ++c) {
-    const int ii = i_first + c;
-    // Periodic images: one box width off at most unless the sphere is wider than the box.
-    int cell_i = ii < 0 ? ii + grid_.nx : ii >= grid_.nx ? ii - grid_.nx : ii;
-    if (cell_i < 0 || cell_i >= grid_.nx) cell_i = ((ii % grid_.nx) + grid_.nx) % grid_.nx;
+    const int cell_i = cell_x(c);
     for (int r = 0; r < n_rows; ++r) {
       const int jj = j_lo + r;
       double v = 0.0;
