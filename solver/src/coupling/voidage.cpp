@@ -156,8 +156,12 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   const int j_lo = std::max(0, static_cast<int>(std::floor((yi - R) / dy)));
   const int j_hi = std::min(grid_.ny - 1, static_cast<int>(std::floor((yi + R) / dy)));
   int i_hi = static_cast<int>(std::floor((xi + R) / dx));
+  // The sphere's x extent ends at its own edge at a wall, and also in a periodic box of one
+  // column: there the column is the whole periodic width, so a sphere that crosses x = 0 lies
+  // whole in it (its part beyond the face is its periodic image's, in the same column).
+  const bool x_ends_at_sphere = !grid_.periodic_x || grid_.nx == 1;
   int i_first = i_lo;
-  if (!grid_.periodic_x) {
+  if (x_ends_at_sphere) {
     i_first = std::max(0, i_lo);
     i_hi = std::min(grid_.nx - 1, i_hi);
   }
@@ -168,12 +172,13 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   std::fill(weight_.begin() + std::ptrdiff_t(base), weight_.begin() + std::ptrdiff_t(base + slots_), 0.0);
   used_[i] = 0;
   if (n_cols <= 0 || n_rows <= 0) return;
-  // Face c (r) of the particle's cells relative to its centre. Non-periodic: the outermost cells
-  // extend to the walls (a sphere never crosses them), so their outer faces are at -R and R.
+  // Face c (r) of the particle's cells relative to its centre. Non-periodic (or one periodic
+  // column): the outermost cells extend to the walls (a sphere never crosses them), so their
+  // outer faces are at -R and R.
   const auto x_face = [&](int c) {
     const int ii = i_first + c;
-    if (!grid_.periodic_x && c == 0 && ii == 0) return -R;
-    if (!grid_.periodic_x && c == n_cols && ii - 1 == grid_.nx - 1) return R;
+    if (x_ends_at_sphere && c == 0 && ii == 0) return -R;
+    if (x_ends_at_sphere && c == n_cols && ii - 1 == grid_.nx - 1) return R;
     return ii * dx - xi;
   };
   const auto y_face = [&](int r) {

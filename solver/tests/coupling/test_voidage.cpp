@@ -205,6 +205,33 @@ TEST_CASE("exact weights in a 1D column: spherical segments", "[voidage]") {
   CHECK(w.at_particle(0, ind) == Approx(pi * h * h * (3 * R - h) / 3 / (4.0 / 3.0 * pi * R * R * R)).epsilon(1e-9));
 }
 
+TEST_CASE("exact weights in a periodic 1D column: a sphere across the periodic face is whole",
+          "[voidage]") {
+  // One periodic column is the whole periodic width, so a sphere that crosses x = 0 (or x = W)
+  // lies whole in it: its row weights are its slab volumes (sphere_slab_volume, closed form) over
+  // its volume, whatever its x. Before the fix the weights were cut to the sphere's cap beyond the
+  // face (0.158 instead of 0.216 at x = R/2), and a cap that rounds to nothing gave 0/0 (NaN:
+  // the column test's particles.seed 6 stopped on eps_new = -nan).
+  const CellGrid grid{1, 10, 0.002, 0.01, 2e-4, true};
+  const double R = 1e-4, dy = grid.dy(), V = 4.0 / 3.0 * pi * R * R * R;
+  CellWeights w(grid, VoidageMethod::exact, R);
+  const double yc = 3 * dy + 0.4 * R;  // cut by the face y = 3 dy, 0.4 R below the centre
+  const std::vector<double> x{0.001, 0.5 * R, 1e-12, R * (1 - 1e-12), grid.width - 0.5 * R,
+                              grid.width - 1e-12};
+  const std::vector<double> y(x.size(), yc), r(x.size(), R);
+  w.update(x, y, r);
+  std::vector<double> row2(10, 0.0), row3(10, 0.0);
+  row2[2] = 1.0;
+  row3[3] = 1.0;
+  const double below = sphere_slab_volume(yc, R, 0.0, 3 * dy) / V;
+  const double above = sphere_slab_volume(yc, R, 3 * dy, grid.height) / V;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    INFO("x = " << x[k]);
+    CHECK(w.at_particle(k, row2) == Approx(below).epsilon(1e-12));
+    CHECK(w.at_particle(k, row3) == Approx(above).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("kernel weights: partition of unity and exact at centres", "[voidage]") {
   const CellGrid grid{25, 100, 0.005, 0.03, 7e-5, true};
   CellWeights w(grid, VoidageMethod::kernel, 3.5e-5);
