@@ -11,10 +11,13 @@ fluidbed_generate_paper_systems(${PROJECT_SOURCE_DIR}/solver/scenes
                                 ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_systems.inc)
 target_include_directories(fluidbed_theory PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fluidbed_theory PUBLIC GSL::gsl)
+# No fused multiply-add (as in solver/): det_math.hpp and the closures give the same bits in the
+# PBM as in the solver's instruction-set clones.
+target_compile_options(fluidbed_theory PRIVATE -ffp-contract=off)
 
 if(BUILD_TESTING)
   add_executable(theory_tests tests/main.cpp tests/test_closures.cpp tests/test_pbm.cpp
-                              tests/test_material.cpp)
+                              tests/test_material.cpp tests/test_det_math.cpp)
   target_link_libraries(theory_tests PRIVATE fluidbed_theory Catch2::Catch2)
   target_compile_definitions(theory_tests PRIVATE
     FLUIDBED_THEORY_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/reference")

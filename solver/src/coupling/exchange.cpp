@@ -1,10 +1,13 @@
 #include "fluidbed/solver/coupling/exchange.hpp"
 #include "fluidbed/solver/parallel.hpp"
 
+#include "../target_clones.hpp"
+
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/drag.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -28,20 +31,13 @@ class ClosureExchange final : public Exchange {
     vy0_.assign(p.vy.begin(), p.vy.end());
     vz0_.assign(p.vz.begin(), p.vz.end());
     Re_.resize(n);
-    const double rho_over_mu = m_.rho_f / m_.mu;
-    const double stokes = 3.0 * pi * m_.mu;
+    // Blocks of particles: the gather of the cell fields, then the closure over the block in a
+    // loop of its own, which vectorises where the closure is branch-free (Di Felice on det_math).
+    // Each particle's K depends on it alone: neither blocks nor threads change a bit.
+    const std::size_t n_blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto [eps_i, ux_i, uy_i] = w.at_particle<3>(i, {f.eps, f.ux, f.uy});
-      const double sx = ux_i - p.vx[i];
-      const double sy = uy_i - p.vy[i];
-      const double sz = -p.vz[i];  // the one-cell-deep fluid has no z velocity
-      const double d_i = 2.0 * p.radius[i];
-      const double U_s = eps_i * std::sqrt(sx * sx + sy * sy + sz * sz);  // superficial slip
-      const double Re = rho_over_mu * d_i * U_s;
-      Re_[i] = Re;
-      K_[i] = stokes * d_i * closure_.F(eps_i, Re) * eps_i;  // Eq. (2): f_d = K (u - v)
-    }
+    for (std::size_t b = 0; b < n_blocks; ++b)
+      coefficients_block(b * block, std::min(n, (b + 1) * block), p, w, f);
     s.beta.assign(cells, 0.0);
     s.beta_vx.assign(cells, 0.0);
     s.beta_vy.assign(cells, 0.0);
@@ -49,6 +45,31 @@ class ClosureExchange final : public Exchange {
     for (std::size_t i = 0; i < n; ++i) {  // serial: deterministic sums
       const double k = K_[i] * inv_omega;
       w.spread<3>(i, {k, k * vx0_[i], k * vy0_[i]}, {s.beta, s.beta_vx, s.beta_vy});
+    }
+  }
+
+  // K_i and Re_i of particles [i0, i1), at most `block` of them.
+  FLUIDBED_CLONES void coefficients_block(std::size_t i0, std::size_t i1, const dem::Particles& p,
+                                          const CellWeights& w, const CellFields& f) {
+    const double rho_over_mu = m_.rho_f / m_.mu;
+    const double stokes = 3.0 * pi * m_.mu;
+    std::array<double, block> eps_b, Re_b;
+    const std::size_t m = i1 - i0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i0 + k;
+      const auto [eps_i, ux_i, uy_i] = w.at_particle<3>(i, {f.eps, f.ux, f.uy});
+      const double sx = ux_i - p.vx[i];
+      const double sy = uy_i - p.vy[i];
+      const double sz = -p.vz[i];  // the one-cell-deep fluid has no z velocity
+      const double U_s = eps_i * std::sqrt(sx * sx + sy * sy + sz * sz);  // superficial slip
+      eps_b[k] = eps_i;
+      Re_b[k] = rho_over_mu * (2.0 * p.radius[i]) * U_s;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i0 + k;
+      const double d_i = 2.0 * p.radius[i];
+      Re_[i] = Re_b[k];
+      K_[i] = stokes * d_i * closure_.F(eps_b[k], Re_b[k]) * eps_b[k];  // Eq. (2): f_d = K (u - v)
     }
   }
 
@@ -88,6 +109,7 @@ class ClosureExchange final : public Exchange {
   }
 
  private:
+  static constexpr std::size_t block = 256;
   Closure closure_;
   theory::Material m_;
   std::vector<double> K_, vx0_, vy0_, vz0_, Re_;

@@ -517,6 +517,7 @@ void CoupledRun::interval_step() {
     }
     last_drag_y_ = ledger.drag_on_particles_y;
     last_max_Re_ = ledger.max_Re;
+    last_min_relaxation_time_ = ledger.min_relaxation_time;
     summary_.max_momentum_balance = std::max(summary_.max_momentum_balance, last_momentum_balance_);
     summary_.max_mass_balance = std::max(summary_.max_mass_balance, last_fluid_.mass_balance_relative);
     summary_.max_cfl = std::max(summary_.max_cfl, last_fluid_.max_cfl);
@@ -545,9 +546,20 @@ void CoupledRun::interval_step() {
       dem_->run(interval_);
     } catch (const dem::DemInstability& e) {
       // The DEM counts its steps and time from the start of packing; say the run's time too.
+      // Where the drag held over this interval overshoots (dt_cfd beyond the smallest m/K, the
+      // automatic interval's bound), name it: the coupling is the likely cause even where the
+      // divergence reached the DEM's limits before the stop at explicit_drag_limit x m/K.
+      std::string cause;
+      if (fluid_ && dt_cfd() > adaptive_relaxation_fraction * last_min_relaxation_time_)
+        cause = "; the drag held over this fluid step overshoots: dt_cfd = " + num(dt_cfd()) +
+                " s (coupling.interval " + std::to_string(interval_) + " x dem.dt) is " +
+                num(dt_cfd() / last_min_relaxation_time_) +
+                " x the smallest particle relaxation time m/K = " + num(last_min_relaxation_time_) +
+                " s (allowed range: at most " + num(explicit_drag_limit) +
+                " x; overshoots beyond 1 x); e.g. a smaller coupling.interval";
       throw dem::DemInstability("at run time t = " + num(t_) + " s after packing (" +
                                 std::to_string(summary_.dem_steps) + " DEM steps since; the DEM's "
-                                "own step and t below include the packing's): " + e.what());
+                                "own step and t below include the packing's): " + e.what() + cause);
     }
     summary_.dem_steps += interval_;
   }

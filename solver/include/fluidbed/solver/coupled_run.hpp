@@ -238,6 +238,8 @@ class CoupledRun {
   double last_momentum_balance_ = 0;
   double last_drag_y_ = 0;
   double last_max_Re_ = 0;
+  /// Smallest m/K of the last fluid step (the drag the DEM interval under way holds) [s].
+  double last_min_relaxation_time_ = std::numeric_limits<double>::infinity();
   std::vector<Sample> samples_;
   double surface_phi_ref_ = 0;        ///< held reference of bed_height() (0: not yet set)
   mutable double last_phi_ref_ = 0;   ///< the reference bed_height() last used
