@@ -6,7 +6,10 @@ target_link_libraries(fluidbed_solver PUBLIC fluidbed_theory Eigen3::Eigen OpenM
 # -fno-math-errno: sqrt without the errno branch, so loops that take roots vectorise (no change
 # to any value). -ffp-contract=off: no fused multiply-add, so the instruction-set clones of the
 # pair loop (src/dem/force_sweep.cpp) and a -march=native build give the portable build's bits.
-target_compile_options(fluidbed_solver PRIVATE -fno-math-errno -ffp-contract=off)
+# -fno-trapping-math: floating-point selects may be computed on both sides (no program here reads
+# the FP exception flags), so loops with them vectorise on AVX2 as on AVX-512 (the exchange's Di
+# Felice on det_math); the operations and their order, hence every value, stay the same.
+target_compile_options(fluidbed_solver PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
 # DEM unit tests (Catch2 v2).
 if(BUILD_TESTING)
@@ -27,9 +30,9 @@ if(BUILD_TESTING)
                                 tests/coupling/test_exchange.cpp tests/coupling/test_closure_clones.cpp)
   target_link_libraries(coupling_tests PRIVATE fluidbed_solver Catch2::Catch2)
   # The clone test compiles the closure loop per instruction set as the solver does: -O3 (so the
-  # AVX-512 loop vectorises) and no fused multiply-add.
+  # AVX-512 and AVX2 loops vectorise) and no fused multiply-add.
   set_source_files_properties(tests/coupling/test_closure_clones.cpp PROPERTIES
-    COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")
+    COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
   catch_discover_tests(coupling_tests TEST_PREFIX "coupling:")
 endif()
 
