@@ -9,7 +9,8 @@ target_link_libraries(fluidbed_solver PUBLIC fluidbed_theory Eigen3::Eigen OpenM
 # -fno-trapping-math: floating-point selects may be computed on both sides (no program here reads
 # the FP exception flags), so loops with them vectorise on AVX2 as on AVX-512 (the exchange's Di
 # Felice on det_math); the operations and their order, hence every value, stay the same.
-target_compile_options(fluidbed_solver PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+set(FLUIDBED_SOLVER_FP_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
+target_compile_options(fluidbed_solver PRIVATE ${FLUIDBED_SOLVER_FP_FLAGS})
 
 # DEM unit tests (Catch2 v2).
 if(BUILD_TESTING)
@@ -32,7 +33,7 @@ if(BUILD_TESTING)
   # The clone test compiles the closure loop per instruction set as the solver does: -O3 (so the
   # AVX-512 and AVX2 loops vectorise) and no fused multiply-add.
   set_source_files_properties(tests/coupling/test_closure_clones.cpp PROPERTIES
-    COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+    COMPILE_OPTIONS "-O3;${FLUIDBED_SOLVER_FP_FLAGS}")
   catch_discover_tests(coupling_tests TEST_PREFIX "coupling:")
 endif()
 

@@ -11,9 +11,10 @@ fluidbed_generate_paper_systems(${PROJECT_SOURCE_DIR}/solver/scenes
                                 ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_systems.inc)
 target_include_directories(fluidbed_theory PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fluidbed_theory PUBLIC GSL::gsl)
-# No fused multiply-add (as in solver/): det_math.hpp and the closures give the same bits in the
-# PBM as in the solver's instruction-set clones.
-target_compile_options(fluidbed_theory PRIVATE -ffp-contract=off)
+# No fused multiply-add (as in solver/): det_math.hpp and the closures are inline headers, so every
+# target that compiles them (the PBM, the solver, the app, the tests) gets the flag and the same
+# bits, a -march=native build (FLUIDBED_NATIVE) included.
+target_compile_options(fluidbed_theory PUBLIC -ffp-contract=off)
 
 if(BUILD_TESTING)
   add_executable(theory_tests tests/main.cpp tests/test_closures.cpp tests/test_pbm.cpp

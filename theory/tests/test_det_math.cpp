@@ -22,7 +22,8 @@ double ulps(double got, long double exact) {
 }  // namespace
 
 TEST_CASE("det_math: exp within 1 ulp, log within 0.75 ulp, pow within 32 ulp", "[det_math]") {
-  // Bounds: the header's stated accuracy (measured there on 2e6 points: 0.954, 0.741, 29.2).
+  // Bounds: the header's stated accuracy (measured on 2e6 points when it was written: 0.954,
+  // 0.741 and 29.2 ulp).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worst_exp = 0, worst_log = 0, worst_pow = 0, worst_sub = 0;

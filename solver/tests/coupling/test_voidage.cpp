@@ -216,8 +216,10 @@ TEST_CASE("exact weights in a periodic 1D column: a sphere across the periodic f
   const double R = 1e-4, dy = grid.dy(), V = 4.0 / 3.0 * pi * R * R * R;
   CellWeights w(grid, VoidageMethod::exact, R);
   const double yc = 3 * dy + 0.4 * R;  // cut by the face y = 3 dy, 0.4 R below the centre
+  // The last two: centres outside [0, W] by up to 2 R, as a particle drifts between rebuilds of
+  // the neighbour list (which wraps positions) at dem.skin_ratio = 2.
   const std::vector<double> x{0.001, 0.5 * R, 1e-12, R * (1 - 1e-12), grid.width - 0.5 * R,
-                              grid.width - 1e-12};
+                              grid.width - 1e-12, -1.5 * R, grid.width + 2.0 * R};
   const std::vector<double> y(x.size(), yc), r(x.size(), R);
   w.update(x, y, r);
   std::vector<double> row2(10, 0.0), row3(10, 0.0);

@@ -69,7 +69,7 @@ TEST_CASE("1D column of glass in water expands to eps_eq", "[coupled]") {
   const theory::ParticleBed pbm(run.material(), "difelice", window_voidage(run, 0.2, 0.7));
   const double eps1 = pbm.eps_eq(u1), eps2 = pbm.eps_eq(u2);
   // Steady state at u1 over 4.5-6 s; then the step u1 -> u2, its rise fitted until half the
-  // predicted rise (printed: README, "Open finding").
+  // predicted rise (printed: README, "The step").
   const double t_steady = 4.5, t_end = 8.0;
   std::vector<double> eps_whole, eps_cells, eps_window, t_b, h_b;
   double H_step = 0;

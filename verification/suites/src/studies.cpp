@@ -311,7 +311,7 @@ std::vector<CaseSpec> extreme_cases() {
   // Allowed at the start (coupling.interval 120 is refused there), beyond 2 m/K once the bed
   // compacts locally. The run stops with the coupling's message where the check at the fluid
   // step sees it first (seeds 2-4: 2.8-4.4 ms), or with the DEM's overlap where a particle at
-  // 1.92 m/K diverged within the interval (seed 1 since det_math: 5.2 ms); that message then
+  // 1.91 m/K diverged within the interval (seed 1 since det_math: 5.2 ms); that message then
   // names the overshooting drag too. Either names the smallest particle relaxation time.
   v.push_back(says(at_rest(extreme("coupling-beyond-relaxation", "water-glass",
                               cat({water, {"coupling.interval=80"}}),

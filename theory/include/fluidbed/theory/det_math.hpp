@@ -4,7 +4,7 @@
 // fused multiply-add; the operations are IEEE-754 +, -, *, / in a fixed order).
 //
 // det_exp(x):  x = k ln2 + r, |r| <= ln2/2 (Cody-Waite, ln2 in two parts), e^r = 1 + r + r^2 q(r)
-//              with q the Taylor series to r^13 (truncation < 2e-18 relative), times 2^k built in
+//              with q the Taylor series to r^13 (truncation < 1e-17 relative), times 2^k built in
 //              the exponent bits (two factors, so that subnormal results round once).
 //              Faithful: within 0.96 ulp of e^x over [-745, 709.7] (theory test "det_math");
 //              0 below -745.13, +inf above 709.78, NaN for NaN.
@@ -13,8 +13,9 @@
 //              series of 2 atanh(s) to s^21 (truncation < 1e-17). Within 0.75 ulp; -inf at 0,
 //              NaN below 0 and for NaN, +inf at +inf.
 // det_pow(x, y) = det_exp(y det_log(x)) for x > 0: the argument's rounding is multiplied by
-//              |y log x|, so its error grows with it: 30 ulp (6.5e-15 relative) at the worst
-//              of eps^-chi for eps in [1e-3, 1], chi in [3, 3.7].
+//              |y log x|, so its error grows with it: within 32 ulp (29.2 measured, 6.5e-15
+//              relative) for eps^-chi, eps in [1e-3, 1], chi in [3, 3.7]. Off the closures'
+//              domain it departs from std::pow: pow(0, 0), pow(1, inf), pow(inf, 0) give NaN.
 // References: W. J. Cody and W. Waite, Software Manual for the Elementary Functions (1980),
 // ch. 5-6 (argument reduction); fdlibm e_exp.c and e_log.c (the same reductions).
 #include <bit>
