@@ -157,18 +157,17 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   const int j_hi = std::min(grid_.ny - 1, static_cast<int>(std::floor((yi + R) / dy)));
   int i_hi = static_cast<int>(std::floor((xi + R) / dx));
   // The sphere's x extent ends at its own edge at a wall, and also in a periodic box of one
-  // column: there the column is the whole periodic width, so a sphere that crosses x = 0 lies
-  // whole in it (its part beyond the face is its periodic image's, in the same column).
-  // Its centre may lie outside [0, W] there: positions are wrapped only when the neighbour
-  // list is rebuilt, up to half the skin (one R at dem.skin_ratio 2) later, so it is the column
-  // itself, whatever x.
+  // column: that column is the whole periodic width, so a sphere crossing x = 0 lies whole in it
+  // (the part beyond the face is its periodic image's, in the same column), whatever its x (a
+  // centre is wrapped into [0, W] only when the neighbour list is rebuilt, up to half the skin
+  // later). The slots cap the columns at nx, so the wrapping below cannot give it two.
   const bool one_periodic_column = grid_.periodic_x && grid_.nx == 1;
   const bool x_ends_at_sphere = !grid_.periodic_x || one_periodic_column;
   int i_first = i_lo;
   if (one_periodic_column) {
     i_first = 0;
     i_hi = 0;
-  } else if (x_ends_at_sphere) {
+  } else if (!grid_.periodic_x) {
     i_first = std::max(0, i_lo);
     i_hi = std::min(grid_.nx - 1, i_hi);
   }
