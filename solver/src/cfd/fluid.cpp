@@ -51,7 +51,11 @@ std::string number(double x) {
 
 FluidSolver::FluidSolver(FluidGrid grid, FluidProperties props, SideWall side_wall,
                          PressureSolverKind pressure_solver)
-    : grid_(grid), props_(props), side_wall_(side_wall), solver_kind_(pressure_solver) {
+    : grid_(grid),
+      props_(props),
+      side_wall_(side_wall),
+      solver_kind_(pressure_solver),
+      row_blocks_(grid.nx <= max_row_block_cells) {
   require_in_range("grid.nx", grid_.nx, 1, max_cells_per_direction, "cells");
   require_in_range("grid.ny", grid_.ny, 1, max_cells_per_direction, "cells");
   require_in_range("grid.width", grid_.width, 0.0, infinity, "m", Bounds::open_open);
@@ -245,10 +249,7 @@ void FluidSolver::restore(const State& s) {
     // Refactorise the saved values: the same factor, so the run continues bitwise.
     Eigen::SparseMatrix<double> m = matrix_;
     std::copy(s.factor_values.begin(), s.factor_values.end(), m.valuePtr());
-    if (!pattern_analysed_) cholesky_.analyzePattern(m);
-    pattern_analysed_ = true;
-    cholesky_.factorize(m);
-    if (cholesky_.info() != Eigen::Success)
+    if (!factorise(m))
       throw std::invalid_argument("fluid: restore: the saved pressure factor's matrix is not SPD");
     factor_values_ = s.factor_values;
   }
@@ -492,15 +493,28 @@ double FluidSolver::iterative_tolerance(const FluidStepReport& rep, double rhs_n
   return std::clamp(tol, cg_tolerance_min, cg_tolerance_max);
 }
 
-// The Cholesky factor of the current matrix (symbolic analysis once) and the direct solve.
-void FluidSolver::factorise_and_solve() {
-  if (!pattern_analysed_) cholesky_.analyzePattern(matrix_);
+// The exact factor of m: by rows of cells on a narrow grid, else sparse (symbolic analysis
+// once). False where m is not numerically SPD.
+bool FluidSolver::factorise(const Eigen::SparseMatrix<double>& m) {
+  if (row_blocks_) return row_factor_.factorise(m, grid_.nx, grid_.ny);
+  if (!pattern_analysed_) cholesky_.analyzePattern(m);
   pattern_analysed_ = true;
-  cholesky_.factorize(matrix_);
-  if (cholesky_.info() != Eigen::Success)
+  cholesky_.factorize(m);
+  return cholesky_.info() == Eigen::Success;
+}
+
+// x = M^-1 b for the factorised M.
+void FluidSolver::factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  if (row_blocks_) row_factor_.solve(b, x);
+  else x = cholesky_.solve(b);
+}
+
+// The factor of the current matrix and the direct solve.
+void FluidSolver::factorise_and_solve() {
+  if (!factorise(matrix_))
     throw Instability("fluid step " + std::to_string(step_count_) +
                       ": Cholesky factorisation of the pressure matrix failed");
-  solution_ = cholesky_.solve(rhs_);
+  factor_solve(rhs_, solution_);
 }
 
 void FluidSolver::solve_pressure(FluidStepReport& rep) {
@@ -547,7 +561,7 @@ bool FluidSolver::solve_lagged(double tol) {
   double r_norm = pcg_r_.norm();
   int it = 0;
   if (r_norm > target) {
-    pcg_z_ = cholesky_.solve(pcg_r_);
+    factor_solve(pcg_r_, pcg_z_);
     pcg_d_ = pcg_z_;
     double rz = pcg_r_.dot(pcg_z_);
     for (it = 1; it <= lagged_max_iterations; ++it) {
@@ -557,7 +571,7 @@ bool FluidSolver::solve_lagged(double tol) {
       pcg_r_ -= alpha * pcg_q_;
       r_norm = pcg_r_.norm();
       if (r_norm <= target) break;
-      pcg_z_ = cholesky_.solve(pcg_r_);
+      factor_solve(pcg_r_, pcg_z_);
       const double rz_new = pcg_r_.dot(pcg_z_);
       pcg_d_ = pcg_z_ + (rz_new / rz) * pcg_d_;
       rz = rz_new;

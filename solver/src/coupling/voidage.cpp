@@ -28,12 +28,18 @@ VoidageMethod parse_voidage_method(std::string_view name) {
 
 namespace {
 
+// Volume of a sphere of radius R.
+[[gnu::always_inline]] inline double sphere_volume(double R) { return 4.0 / 3.0 * pi * R * R * R; }
+// Volume of the cap of height h in [0, 2R] of a sphere of radius R.
+[[gnu::always_inline]] inline double cap_volume(double R, double h) {
+  return pi * h * h * (3.0 * R - h) / 3.0;
+}
+
 // Volume of the sphere (radius R, centre 0) with x > a: a spherical segment.
 double segment_above(double R, double a) {
-  if (a <= -R) return 4.0 / 3.0 * pi * R * R * R;
+  if (a <= -R) return sphere_volume(R);
   if (a >= R) return 0.0;
-  const double h = R - a;
-  return pi * h * h * (3.0 * R - h) / 3.0;
+  return cap_volume(R, R - a);
 }
 
 // Integral of the full disc area pi (R^2 - x^2) over [lo, hi].
@@ -104,6 +110,9 @@ double sphere_box_volume(double R, double x0, double x1, double y0, double y1) {
          sphere_quadrant_volume(R, x0, y1) + sphere_quadrant_volume(R, x1, y1);
 }
 
+/// Up to this many slots per particle the sums run over every slot (see slots_in_sums).
+constexpr std::size_t max_slots_summed_whole = 4;
+
 CellWeights::CellWeights(const CellGrid& grid, VoidageMethod method, double max_radius)
     : grid_(grid), method_(method) {
   theory::require_in_range("fluid.nx", grid.nx, 1, 1e6, "cells");
@@ -121,6 +130,7 @@ CellWeights::CellWeights(const CellGrid& grid, VoidageMethod method, double max_
   slots_ = static_cast<std::size_t>(span_x_ * span_y_);
   // The kernel always writes its 2 x 2 hat (folded onto one cell where nx or ny is 1).
   if (method == VoidageMethod::kernel) slots_ = std::max(slots_, kernel_slots);
+  all_slots_in_sums_ = slots_ <= max_slots_summed_whole;
 }
 
 void CellWeights::update(std::span<const double> x, std::span<const double> y,
@@ -132,7 +142,7 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   used_.resize(n);
   // Blocks of particles, each in an instruction-set clone (the weights of a particle depend on
   // it alone, so neither the blocks nor the threads change a bit).
-  constexpr std::size_t block = 256;
+  constexpr std::size_t block = weights_block_size;
   const std::size_t n_blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
   for (std::size_t b = 0; b < n_blocks; ++b)
@@ -143,19 +153,60 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
                                                 std::span<const double> x,
                                                 std::span<const double> y,
                                                 std::span<const double> radius) {
-  if (method_ == VoidageMethod::exact)  // the method once per block, not per particle
-    for (std::size_t i = i0; i < i1; ++i) exact_weights(i, x[i], y[i], radius[i]);
-  else
+  if (method_ == VoidageMethod::kernel) {  // the method once per block, not per particle
     for (std::size_t i = i0; i < i1; ++i) kernel_weights(i, x[i], y[i]);
+    return;
+  }
+  // The exact weights in three passes over the block, so that the divisions of many particles
+  // overlap (one particle's are a chain of dependent divisions): (1) the floors of the sphere's
+  // extent in cells, vectorised; (2) per particle, its cells and every case but the commonest (a
+  // sphere inside one cell or cut by one face only), which leaves the distance of its one
+  // cutting face (R: none); (3) that case's weights, vectorised. The operations and their order
+  // are those of one particle at a time (same bits, tested).
+  const double dx = grid_.dx(), dy = grid_.dy();
+  const std::size_t m = i1 - i0;
+  std::array<double, weights_block_size> lo_x, hi_x, lo_y, hi_y, face, w0, w1;
+  std::array<bool, weights_block_size> one_face;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double xi = x[i0 + k], yi = y[i0 + k], R = radius[i0 + k];
+    lo_x[k] = std::floor((xi - R) / dx);
+    hi_x[k] = std::floor((xi + R) / dx);
+    lo_y[k] = std::floor((yi - R) / dy);
+    hi_y[k] = std::floor((yi + R) / dy);
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = i0 + k;
+    face[k] = radius[i];
+    one_face[k] = exact_weights(i, x[i], y[i], radius[i], {lo_x[k], hi_x[k], lo_y[k], hi_y[k]}, face[k]);
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    // One face at distance a inside the sphere: V - S below it and S beyond, S = Q(a, -R) the
+    // segment (segment_above, whose branches a in (-R, R] does not need); a sphere inside one
+    // cell is the case a = R, S = 0, whose weights V (1/V) and 0 are the one-cell values.
+    const double R = radius[i0 + k];
+    const double V = sphere_volume(R);  // Q(a <= -R, b <= -R): the whole sphere
+    const double S = cap_volume(R, R - face[k]);
+    const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
+    const double inv_total = 1.0 / ((0.0 + v0) + v1);
+    w0[k] = v0 * inv_total;
+    w1[k] = v1 * inv_total;
+  }
+  for (std::size_t k = 0; k < m; ++k)
+    if (one_face[k]) {
+      const std::size_t base = (i0 + k) * slots_;
+      weight_[base] = w0[k];
+      weight_[base + 1] = w1[k];
+    }
 }
 
-[[gnu::always_inline]] inline void CellWeights::exact_weights(std::size_t i, double xi, double yi,
-                                                             double R) {
+[[gnu::always_inline]] inline bool CellWeights::exact_weights(std::size_t i, double xi, double yi,
+                                                             double R, const Extent& e,
+                                                             double& face) {
   const double dx = grid_.dx(), dy = grid_.dy();
-  const int i_lo = static_cast<int>(std::floor((xi - R) / dx));
-  const int j_lo = std::max(0, static_cast<int>(std::floor((yi - R) / dy)));
-  const int j_hi = std::min(grid_.ny - 1, static_cast<int>(std::floor((yi + R) / dy)));
-  int i_hi = static_cast<int>(std::floor((xi + R) / dx));
+  const int i_lo = static_cast<int>(e.lo_x);
+  const int j_lo = std::max(0, static_cast<int>(e.lo_y));
+  const int j_hi = std::min(grid_.ny - 1, static_cast<int>(e.hi_y));
+  int i_hi = static_cast<int>(e.hi_x);
   // The sphere's x extent ends at its own edge at a wall, and also in a periodic box of one
   // column: that column is the whole periodic width, so a sphere crossing x = 0 lies whole in it
   // (the part beyond the face is its periodic image's, in the same column), whatever its x (a
@@ -174,10 +225,17 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   const int n_cols = std::min(i_hi - i_first + 1, span_x_);
   const int n_rows = std::min(j_hi - j_lo + 1, span_y_);
   const std::size_t base = i * slots_;
-  std::fill(cell_.begin() + std::ptrdiff_t(base), cell_.begin() + std::ptrdiff_t(base + slots_), 0);
-  std::fill(weight_.begin() + std::ptrdiff_t(base), weight_.begin() + std::ptrdiff_t(base + slots_), 0.0);
+  // Every slot first holds weight 0 on the particle's first cell (clamped into the grid): the
+  // used ones are overwritten below. A sum over all slots then adds 0 to one of the particle's
+  // own cells, not to one cell shared by every particle (slots_in_sums).
+  const int own_cell = std::clamp(j_lo, 0, grid_.ny - 1) * grid_.nx +
+                       std::clamp(i_first, 0, grid_.nx - 1);
+  for (std::size_t k = 0; k < slots_; ++k) {
+    cell_[base + k] = own_cell;
+    weight_[base + k] = 0.0;
+  }
   used_[i] = 0;
-  if (n_cols <= 0 || n_rows <= 0) return;
+  if (n_cols <= 0 || n_rows <= 0) return false;
   // Face c (r) of the particle's cells relative to its centre. Non-periodic (or one periodic
   // column): the outermost cells extend to the walls (a sphere never crosses them), so their
   // outer faces are at -R and R.
@@ -202,38 +260,54 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   };
   // The common cases in closed form, with the values the general path computes (the same
   // branches of quadrant_volume_inline taken, the same operations in the same order, so the same
-  // bits): a sphere inside one cell (weight V/V), or cut by one face only, x or y (V - S and S,
-  // S the segment beyond the face). Every other case takes the general path.
-  if (n_cols + n_rows == 2 || n_cols + n_rows == 3) {
+  // bits): a sphere inside one cell (weight V/V), cut by one face only, x or y (V - S and S, S
+  // the segment beyond the face), or by one x and one y face (the four cells around the corner,
+  // from the segments and one quadrant volume). Every other case takes the general path. The
+  // first three share one branch-free path (which case a particle is varies from particle to
+  // particle: a branch on it is mispredicted).
+  if (n_cols <= 2 && n_rows <= 2) {
     const double x0 = x_face(0), x1 = x_face(1), y0 = y_face(0), y1 = y_face(1);
+    const double x2 = n_cols == 2 ? x_face(2) : R, y2 = n_rows == 2 ? y_face(2) : R;
     const double V = segment_above(R, -R);  // Q(a <= -R, b <= -R): the whole sphere
-    if (n_cols == 1 && n_rows == 1 && x0 <= -R && x1 >= R && y0 <= -R && y1 >= R) {
-      cell_[base] = j_lo * grid_.nx + cell_x(0);
-      weight_[base] = V * (1.0 / V);
-      used_[i] = 1;
-      return;
-    }
-    // One face at distance a inside the sphere: V - S below it and S beyond, S = Q(a, -R) the
-    // segment (the general path's c-major order: the first cell, then the one beyond the face).
-    const auto two_cells = [&](double a, int cell_a, int cell_b) {
-      const double S = segment_above(R, a);
-      const double v0 = std::max(0.0, V - S), v1 = std::max(0.0, S);
-      const double inv_total = 1.0 / ((0.0 + v0) + v1);
-      cell_[base] = cell_a;
-      cell_[base + 1] = cell_b;
-      weight_[base] = v0 * inv_total;
-      weight_[base + 1] = v1 * inv_total;
+    // Per direction: the sphere lies in one column (row), or one face at distance x1 (y1)
+    // inside it cuts it in two.
+    const bool whole_x = (n_cols == 1) & (x0 <= -R) & (x1 >= R);
+    const bool cut_x = (n_cols == 2) & (x0 <= -R) & (x1 > -R) & (x1 < R) & (x2 >= R);
+    const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
+    const bool cut_y = (n_rows == 2) & (y0 <= -R) & (y1 > -R) & (y1 < R) & (y2 >= R);
+    const int col0 = cell_x(0), col1 = n_cols == 2 ? cell_x(1) : col0;
+    const int row0 = j_lo * grid_.nx, row1 = n_rows == 2 ? row0 + grid_.nx : row0;
+    if ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) {
+      // One face inside the sphere, or none: the cells (the general path's c-major order: the
+      // first cell, then the one beyond the face) and the face's distance; weights_block
+      // computes the weights.
+      face = cut_x ? x1 : cut_y ? y1 : R;
+      cell_[base] = row0 + col0;
+      cell_[base + 1] = cut_x ? row0 + col1 : row1 + col0;
       used_[i] = 2;
-    };
-    if (n_cols == 2 && n_rows == 1 && x0 <= -R && x1 > -R && x1 < R && x_face(2) >= R &&
-        y0 <= -R && y1 >= R) {
-      two_cells(x1, j_lo * grid_.nx + cell_x(0), j_lo * grid_.nx + cell_x(1));
-      return;
+      return true;
     }
-    if (n_cols == 1 && n_rows == 2 && x0 <= -R && x1 >= R && y0 <= -R && y1 > -R && y1 < R &&
-        y_face(2) >= R) {
-      two_cells(y1, j_lo * grid_.nx + cell_x(0), (j_lo + 1) * grid_.nx + cell_x(0));
-      return;
+    if (cut_x & cut_y) {
+      // Faces x1, y1 inside the sphere: the quadrant volumes at the 3 x 3 face corners are V,
+      // S_x = Q(x1, -R), S_y = Q(-R, y1), Q = Q(x1, y1) and zeros, so the general path's
+      // inclusion-exclusion q(c, r) - q(c+1, r) - q(c, r+1) + q(c+1, r+1) reads as below.
+      const double S_x = segment_above(R, x1), S_y = segment_above(R, y1);
+      const double Q = sphere_quadrant_volume(R, x1, y1);
+      const double v00 = std::max(0.0, ((V - S_x) - S_y) + Q);
+      const double v01 = std::max(0.0, ((S_y - Q) - 0.0) + 0.0);
+      const double v10 = std::max(0.0, ((S_x - 0.0) - Q) + 0.0);
+      const double v11 = std::max(0.0, ((Q - 0.0) - 0.0) + 0.0);
+      const double inv_total = 1.0 / ((((0.0 + v00) + v01) + v10) + v11);
+      cell_[base] = row0 + col0;
+      cell_[base + 1] = row1 + col0;
+      cell_[base + 2] = row0 + col1;
+      cell_[base + 3] = row1 + col1;
+      weight_[base] = v00 * inv_total;
+      weight_[base + 1] = v01 * inv_total;
+      weight_[base + 2] = v10 * inv_total;
+      weight_[base + 3] = v11 * inv_total;
+      used_[i] = 4;
+      return false;
     }
   }
   // Cell faces relative to the centre. Neighbouring cells share a face, so each quadrant volume
@@ -279,6 +353,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   const double inv_total = 1.0 / total;  // normalised: the weights sum to 1 to round-off
   for (std::size_t s = 0; s < k; ++s) weight_[base + s] *= inv_total;
   used_[i] = static_cast<std::uint32_t>(k);
+  return false;
 }
 
 [[gnu::always_inline]] inline void CellWeights::kernel_weights(std::size_t i, double xi,

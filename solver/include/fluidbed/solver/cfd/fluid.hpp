@@ -81,6 +81,8 @@
 #include <string_view>
 #include <vector>
 
+#include "fluidbed/solver/cfd/row_block_factor.hpp"
+
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -176,6 +178,9 @@ struct FluidStepReport {
 
 /// Face voidage floor (only active for unphysical eps; keeps A_f and T_f away from 0) [-].
 inline constexpr double face_voidage_floor = 1e-3;
+/// Widest rows (cells per row) whose pressure factor is taken by rows of cells (RowBlockFactor);
+/// wider grids take the sparse Cholesky factor.
+inline constexpr int max_row_block_cells = 64;
 /// Per-step target of the fluid-mass balance, relative to the flux scale [-].
 inline constexpr double mass_balance_target = 1e-11;
 /// Velocities above this are declared absurd (a diverged step) [m/s].
@@ -315,6 +320,11 @@ class FluidSolver {
   std::int64_t factor_age_ = 0;
   std::int32_t last_pcg_iterations_ = 0;
   Eigen::VectorXd pcg_r_, pcg_z_, pcg_d_, pcg_q_;
+  /// Narrow grids (nx <= max_row_block_cells) take the factor by rows of cells.
+  bool row_blocks_ = false;
+  RowBlockFactor row_factor_;
+  bool factorise(const Eigen::SparseMatrix<double>& m);
+  void factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
   bool solve_lagged(double tol);
   double iterative_tolerance(const FluidStepReport& rep, double rhs_norm) const;
   void factorise_and_solve();

@@ -63,13 +63,13 @@ class CellWeights {
   double at_particle(std::size_t i, std::span<const double> cell_field) const {
     double s = 0.0;
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = used_[i]; k < n; ++k) s += weight_[base + k] * cell_field[cell_[base + k]];
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) s += weight_[base + k] * cell_field[cell_[base + k]];
     return s;
   }
   /// cell_field_c += w_ic value for every slot of particle i.
   void spread(std::size_t i, double value, std::span<double> cell_field) const {
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = used_[i]; k < n; ++k) cell_field[cell_[base + k]] += weight_[base + k] * value;
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) cell_field[cell_[base + k]] += weight_[base + k] * value;
   }
 
   /// at_particle of several cell fields in one pass over the particle's slots (the same sums,
@@ -79,7 +79,7 @@ class CellWeights {
                                     const std::array<std::span<const double>, N>& fields) const {
     std::array<double, N> out{};
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = used_[i]; k < n; ++k) {
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       for (std::size_t f = 0; f < N; ++f) out[f] += w * fields[f][c];
@@ -91,12 +91,19 @@ class CellWeights {
   void spread(std::size_t i, const std::array<double, N>& values,
               const std::array<std::span<double>, N>& fields) const {
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = used_[i]; k < n; ++k) {
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * values[f];
     }
   }
+
+  /// Slots a sum (at_particle, spread) runs over for particle i: all of them where there are
+  /// few (a fixed trip count, no mispredicted loop exit), else the used ones. An unused slot
+  /// adds w = 0 times a finite value, to or from one of the particle's own cells (the exact
+  /// weights) or cell 0 (the kernel): a sum that starts at +0 is never -0, so adding +-0
+  /// changes no bit.
+  std::size_t slots_in_sums(std::size_t i) const { return all_slots_in_sums_ ? slots_ : used_[i]; }
 
   const CellGrid& grid() const { return grid_; }
   VoidageMethod method() const { return method_; }
@@ -105,7 +112,15 @@ class CellWeights {
  private:
   void weights_block(std::size_t i0, std::size_t i1, std::span<const double> x,
                      std::span<const double> y, std::span<const double> radius);
-  void exact_weights(std::size_t i, double xi, double yi, double R);
+  /// floor of (x - R)/dx, (x + R)/dx, (y - R)/dy, (y + R)/dy: a sphere's extent in cells.
+  struct Extent {
+    double lo_x, hi_x, lo_y, hi_y;
+  };
+  /// Particles per weights_block.
+  static constexpr std::size_t weights_block_size = 256;
+  /// The exact weights of particle i, but for a sphere inside one cell or cut by one face only:
+  /// then its cells and `face`, the distance of that face from the centre (R: none), and true.
+  bool exact_weights(std::size_t i, double xi, double yi, double R, const Extent& e, double& face);
   void kernel_weights(std::size_t i, double xi, double yi);
 
   CellGrid grid_;
@@ -115,9 +130,10 @@ class CellWeights {
   int span_x_, span_y_;  ///< cells a sphere can touch per direction
   std::vector<int> cell_;
   std::vector<double> weight_;
-  /// Slots in use per particle: the slots after them hold weight 0 (cell 0), which the sums
-  /// above skip (adding w = 0 changes no value, so the bits are those of every slot).
+  /// Slots in use per particle: the slots after them hold weight 0 (on a cell of the particle
+  /// for the exact weights, cell 0 for the kernel's), which changes no sum (slots_in_sums).
   std::vector<std::uint32_t> used_;
+  bool all_slots_in_sums_ = false;
 };
 
 /// Volume of the part of a sphere (centre height y_c, radius R) between the planes y = a and
