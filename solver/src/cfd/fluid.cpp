@@ -282,10 +282,10 @@ void FluidSolver::initialise_hydrostatic(std::span<const double> eps, double U_i
 // ---------------------------------------------------------------------------------------------
 // Momentum predictor: A_f and u*_f = R_f / A_f for every solved face (Eq. 5).
 
-double FluidSolver::explicit_weight(double m_e, double m_w, double m_n, double m_s, double hx,
-                                    double hy, double eps_f) const {
+double FluidSolver::explicit_weight(double m_e, double m_w, double m_n, double m_s, double inv_hx,
+                                    double inv_hy, double eps_f) const {
   const double mu = props_.mu, dx = grid_.dx(), dy = grid_.dy();
-  return half * ((std::abs(m_e) + std::abs(m_w)) / hx + (std::abs(m_n) + std::abs(m_s)) / hy) +
+  return half * ((std::abs(m_e) + std::abs(m_w)) * inv_hx + (std::abs(m_n) + std::abs(m_s)) * inv_hy) +
          2.0 * eps_f * mu * (1.0 / (dx * dx) + 1.0 / (dy * dy));
 }
 
@@ -294,11 +294,13 @@ void FluidSolver::track_stability(double explicit_w, double inertia, double drag
   // The explicit update keeps every coefficient non-negative, hence stays bounded, while
   // E_f <= rho eps_f/dt + B_f/2 (E_f: the explicit convection and diffusion weights of the
   // face): the implicit drag B_f relaxes the classic CFL and viscous limits inside a bed.
-  const double sigma = explicit_w / (inertia + half * drag);
-  const double dt_ratio = stability_.dt_ratio;
-  if (sigma > stability_.number) stability_ = {sigma, dir, i, j, dt_ratio};
+  // Compared as products (no division per face): sigma = E_f / (inertia + B_f/2) exceeds the
+  // largest so far where E_f > largest x (inertia + B_f/2); the dt ratio likewise.
+  const double stiff = inertia + half * drag;
+  if (explicit_w > stability_.number * stiff)
+    stability_ = {explicit_w / stiff, dir, i, j, stability_.dt_ratio};
   const double net = explicit_w - half * drag;  // sigma = 1 where inertia = net
-  if (net > 0) stability_.dt_ratio = std::min(stability_.dt_ratio, inertia / net);
+  if (net > 0 && inertia < stability_.dt_ratio * net) stability_.dt_ratio = inertia / net;
 }
 
 void FluidSolver::assemble_momentum(const FluidStepInput& in) {
@@ -307,6 +309,10 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
   const int nx = grid_.nx, ny = grid_.ny, nxf = grid_.x_faces_per_row();
   const double dx = grid_.dx(), dy = grid_.dy(), dt = in.dt;
   const double rho = props_.rho, mu = props_.mu;
+  // Reciprocals once: a face's terms multiply (a division per term would bound the loop).
+  const double inv_dx = 1.0 / dx, inv_dy = 1.0 / dy;
+  const double inv_half_dx = 1.0 / (half * dx), inv_half_dy = 1.0 / (half * dy);
+  const double rho_dt = rho / dt;
   const std::span<const double> eps = in.eps_old;  // explicit terms at t^n
   auto fx = [&](int f) { return eps_fx_old_[f] * u_[f]; };  // superficial, x-faces
   auto fy = [&](int f) { return eps_fy_old_[f] * v_[f]; };  // superficial, y-faces
@@ -334,30 +340,31 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
       const double m_s = rho * half * (fy(yface(il, j)) + fy(yface(ir, j)));
       const double u_n = (j == ny - 1 || m_n > 0) ? uf : u_[xface(i, j + 1)];
       const double u_s = m_s > 0 ? (j == 0 ? 0.0 : u_[xface(i, j - 1)]) : uf;
-      const double conv = (m_e * u_e - m_w * u_w) / dx + (m_n * u_n - m_s * u_s) / dy;
+      const double conv = (m_e * u_e - m_w * u_w) * inv_dx + (m_n * u_n - m_s * u_s) * inv_dy;
       // Viscous div(eps mu grad u).
-      const double tau_e = eps[cr] * mu * (u_[f_e] - uf) / dx;
-      const double tau_w = eps[cl] * mu * (uf - u_[f_w]) / dx;
+      const double tau_e = eps[cr] * mu * (u_[f_e] - uf) * inv_dx;
+      const double tau_w = eps[cl] * mu * (uf - u_[f_w]) * inv_dx;
       double tau_n = 0.0, tau_s;
       if (j < ny - 1) {
         const double e = quarter * (eps[cl] + eps[cr] + eps[cell(il, j + 1)] + eps[cell(ir, j + 1)]);
-        tau_n = e * mu * (u_[xface(i, j + 1)] - uf) / dy;
+        tau_n = e * mu * (u_[xface(i, j + 1)] - uf) * inv_dy;
       }
       if (j > 0) {
         const double e = quarter * (eps[cl] + eps[cr] + eps[cell(il, j - 1)] + eps[cell(ir, j - 1)]);
-        tau_s = e * mu * (uf - u_[xface(i, j - 1)]) / dy;
+        tau_s = e * mu * (uf - u_[xface(i, j - 1)]) * inv_dy;
       } else {
-        tau_s = half * (eps[cl] + eps[cr]) * mu * uf / (half * dy);  // inlet: tangential u = 0
+        tau_s = half * (eps[cl] + eps[cr]) * mu * uf * inv_half_dy;  // inlet: tangential u = 0
       }
-      const double visc = (tau_e - tau_w) / dx + (tau_n - tau_s) / dy;
+      const double visc = (tau_e - tau_w) * inv_dx + (tau_n - tau_s) * inv_dy;
       const double b_pv = half * (in.beta[cl] + in.beta[cr]);
       const double s_pv = half * (in.beta_v_x[cl] + in.beta_v_x[cr]);
-      const double a = rho * eps_fx_new_[f] / dt + b_pv;
-      const double r = rho * eps_fx_old_[f] * uf / dt - conv + visc + s_pv;
+      const double inertia_old = rho_dt * eps_fx_old_[f];
+      const double a = rho_dt * eps_fx_new_[f] + b_pv;
+      const double r = inertia_old * uf - conv + visc + s_pv;
       a_u_[f] = a;
       ustar_[f] = r / a;
-      track_stability(explicit_weight(m_e, m_w, m_n, m_s, dx, dy, eps_fx_old_[f]),
-                      rho * eps_fx_old_[f] / dt, b_pv, 'x', i, j);
+      track_stability(explicit_weight(m_e, m_w, m_n, m_s, inv_dx, inv_dy, eps_fx_old_[f]),
+                      inertia_old, b_pv, 'x', i, j);
     }
 
   // y-momentum on y-faces j = 1..ny (j = 0 is the prescribed inlet).
@@ -366,7 +373,7 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
     for (int i = 0; i < nx; ++i) {
       const int f = yface(i, j);
       const bool top = j == ny;
-      const double hy = top ? half * dy : dy;  // height of the momentum control volume
+      const double inv_hy = top ? inv_half_dy : inv_dy;  // 1 / the momentum control volume's height
       const int cd = cell(i, j - 1);
       const double vf = v_[f];
       // Neighbour columns (-1: wall).
@@ -390,20 +397,20 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
                   : rho * half * (fx(xface(fx_w, j - 1)) + fx(xface(fx_w, j)));
         v_w = m_w > 0 ? v_[yface(i_w, j)] : vf;
       }
-      const double conv = (m_n * v_n - m_s * v_s) / hy + (m_e * v_e - m_w * v_w) / dx;
+      const double conv = (m_n * v_n - m_s * v_s) * inv_hy + (m_e * v_e - m_w * v_w) * inv_dx;
       // Viscous.
-      const double tau_n = top ? 0.0 : eps[cell(i, j)] * mu * (v_[yface(i, j + 1)] - vf) / dy;
-      const double tau_s = eps[cd] * mu * (vf - v_[yface(i, j - 1)]) / dy;
+      const double tau_n = top ? 0.0 : eps[cell(i, j)] * mu * (v_[yface(i, j + 1)] - vf) * inv_dy;
+      const double tau_s = eps[cd] * mu * (vf - v_[yface(i, j - 1)]) * inv_dy;
       auto corner_eps = [&](int i2) {
         return top ? half * (eps[cd] + eps[cell(i2, j - 1)])
                    : quarter * (eps[cd] + eps[cell(i, j)] + eps[cell(i2, j - 1)] + eps[cell(i2, j)]);
       };
       double tau_e = 0.0, tau_w = 0.0;
-      if (i_e >= 0) tau_e = corner_eps(i_e) * mu * (v_[yface(i_e, j)] - vf) / dx;
-      else if (no_slip) tau_e = eps_fy_old_[f] * mu * (0.0 - vf) / (half * dx);
-      if (i_w >= 0) tau_w = corner_eps(i_w) * mu * (vf - v_[yface(i_w, j)]) / dx;
-      else if (no_slip) tau_w = eps_fy_old_[f] * mu * (vf - 0.0) / (half * dx);
-      const double visc = (tau_n - tau_s) / hy + (tau_e - tau_w) / dx;
+      if (i_e >= 0) tau_e = corner_eps(i_e) * mu * (v_[yface(i_e, j)] - vf) * inv_dx;
+      else if (no_slip) tau_e = eps_fy_old_[f] * mu * (0.0 - vf) * inv_half_dx;
+      if (i_w >= 0) tau_w = corner_eps(i_w) * mu * (vf - v_[yface(i_w, j)]) * inv_dx;
+      else if (no_slip) tau_w = eps_fy_old_[f] * mu * (vf - 0.0) * inv_half_dx;
+      const double visc = (tau_n - tau_s) * inv_hy + (tau_e - tau_w) * inv_dx;
       // Particle source: B_f Omega / V_f.
       double b_pv, s_pv;
       if (top) {
@@ -414,13 +421,13 @@ void FluidSolver::assemble_momentum(const FluidStepInput& in) {
         b_pv = half * (in.beta[cd] + in.beta[cu]);
         s_pv = half * (in.beta_v_y[cd] + in.beta_v_y[cu]);
       }
-      const double a = rho * eps_fy_new_[f] / dt + b_pv;
-      const double r = rho * eps_fy_old_[f] * vf / dt - conv + visc +
-                       rho * eps_fy_new_[f] * gravity_y + s_pv;
+      const double inertia_old = rho_dt * eps_fy_old_[f];
+      const double a = rho_dt * eps_fy_new_[f] + b_pv;
+      const double r = inertia_old * vf - conv + visc + rho * eps_fy_new_[f] * gravity_y + s_pv;
       a_v_[f] = a;
       vstar_[f] = r / a;
-      track_stability(explicit_weight(m_e, m_w, m_n, m_s, dx, hy, eps_fy_old_[f]),
-                      rho * eps_fy_old_[f] / dt, b_pv, 'y', i, j);
+      track_stability(explicit_weight(m_e, m_w, m_n, m_s, inv_dx, inv_hy, eps_fy_old_[f]),
+                      inertia_old, b_pv, 'y', i, j);
     }
 }
 
@@ -621,9 +628,9 @@ void FluidSolver::diagnose(const FluidStepInput& in, FluidStepReport& rep) const
       const int fb = yface(i, j), ft = yface(i, j + 1);
       const double out_y = area_y * (eps_fy_new_[ft] * v_[ft] - eps_fy_new_[fb] * v_[fb]);
       const double storage = (in.eps_new[c] - in.eps_old[c]) * omega / dt;
-      max_div = std::max(max_div, std::abs(out_x + out_y + storage) / omega);
+      max_div = std::max(max_div, std::abs(out_x + out_y + storage));
     }
-  rep.max_abs_divergence = max_div;
+  rep.max_abs_divergence = max_div / omega;  // x -> x / omega is monotone: the largest cell's
   double outflow = 0.0;
   for (int i = 0; i < nx; ++i) outflow += area_y * eps_fy_new_[yface(i, ny)] * v_[yface(i, ny)];
   rep.outflow = outflow;
@@ -634,10 +641,12 @@ void FluidSolver::diagnose(const FluidStepInput& in, FluidStepReport& rep) const
   const double imbalance = rep.storage + rep.outflow - rep.inflow;
   rep.mass_balance_relative = scale > 0 ? std::abs(imbalance) / scale : std::abs(imbalance);
 
-  double cfl = 0.0;
-  for (double u : u_) cfl = std::max(cfl, std::abs(u) * dt / dx);
-  for (double v : v_) cfl = std::max(cfl, std::abs(v) * dt / dy);
-  rep.max_cfl = cfl;
+  // The largest speed per direction, then its CFL number (x -> x dt / h is monotone in floating
+  // point: the same value as the largest face's number).
+  double u_max = 0.0, v_max = 0.0;
+  for (double u : u_) u_max = std::max(u_max, std::abs(u));
+  for (double v : v_) v_max = std::max(v_max, std::abs(v));
+  rep.max_cfl = std::max(u_max * dt / dx, v_max * dt / dy);
   rep.explicit_stability = stability_.number;
   rep.explicit_stability_face = stability_.dir;
   rep.explicit_stability_i = stability_.i;

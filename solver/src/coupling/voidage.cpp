@@ -177,7 +177,8 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t i = i0 + k;
     face[k] = radius[i];
-    one_face[k] = exact_weights(i, x[i], y[i], radius[i], {lo_x[k], hi_x[k], lo_y[k], hi_y[k]}, face[k]);
+    one_face[k] = exact_weights(i, x[i], y[i], radius[i], {lo_x[k], hi_x[k], lo_y[k], hi_y[k], dx, dy},
+                                face[k]);
   }
   for (std::size_t k = 0; k < m; ++k) {
     // One face at distance a inside the sphere: V - S below it and S beyond, S = Q(a, -R) the
@@ -202,7 +203,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
 [[gnu::always_inline]] inline bool CellWeights::exact_weights(std::size_t i, double xi, double yi,
                                                              double R, const Extent& e,
                                                              double& face) {
-  const double dx = grid_.dx(), dy = grid_.dy();
+  const double dx = e.dx, dy = e.dy;  // the grid's, computed once per block
   const int i_lo = static_cast<int>(e.lo_x);
   const int j_lo = std::max(0, static_cast<int>(e.lo_y));
   const int j_hi = std::min(grid_.ny - 1, static_cast<int>(e.hi_y));

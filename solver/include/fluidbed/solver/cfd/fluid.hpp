@@ -266,8 +266,8 @@ class FluidSolver {
     double dt_ratio = 0;  ///< min over faces of (rho eps_f/dt) / (E_f - B_f/2): stable dt / dt
   };
   Stability stability_;  ///< of the last momentum assembly
-  double explicit_weight(double m_e, double m_w, double m_n, double m_s, double hx, double hy,
-                         double eps_f) const;
+  double explicit_weight(double m_e, double m_w, double m_n, double m_s, double inv_hx,
+                         double inv_hy, double eps_f) const;
   void track_stability(double explicit_w, double inertia, double drag, char dir, int i, int j);
   int xface(int i, int j) const { return j * grid_.x_faces_per_row() + i; }
   int yface(int i, int j) const { return j * grid_.nx + i; }

@@ -69,7 +69,12 @@ class CellWeights {
   /// cell_field_c += w_ic value for every slot of particle i.
   void spread(std::size_t i, double value, std::span<double> cell_field) const {
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) cell_field[cell_[base + k]] += weight_[base + k] * value;
+    const std::size_t used = used_[i];
+    double sink = 0.0;
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
+      double* t = k < used ? &cell_field[cell_[base + k]] : &sink;
+      *t += weight_[base + k] * value;
+    }
   }
 
   /// at_particle of several cell fields in one pass over the particle's slots (the same sums,
@@ -91,10 +96,16 @@ class CellWeights {
   void spread(std::size_t i, const std::array<double, N>& values,
               const std::array<std::span<double>, N>& fields) const {
     const std::size_t base = i * slots_;
+    const std::size_t used = used_[i];
+    std::array<double, N> sink{};
     for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
-      for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * values[f];
+      const bool real = k < used;
+      for (std::size_t f = 0; f < N; ++f) {
+        double* t = real ? &fields[f][c] : &sink[f];
+        *t += w * values[f];
+      }
     }
   }
 
@@ -112,9 +123,10 @@ class CellWeights {
  private:
   void weights_block(std::size_t i0, std::size_t i1, std::span<const double> x,
                      std::span<const double> y, std::span<const double> radius);
-  /// floor of (x - R)/dx, (x + R)/dx, (y - R)/dy, (y + R)/dy: a sphere's extent in cells.
+  /// floor of (x - R)/dx, (x + R)/dx, (y - R)/dy, (y + R)/dy: a sphere's extent in cells; and
+  /// the cell size dx, dy.
   struct Extent {
-    double lo_x, hi_x, lo_y, hi_y;
+    double lo_x, hi_x, lo_y, hi_y, dx, dy;
   };
   /// Particles per weights_block.
   static constexpr std::size_t weights_block_size = 256;
