@@ -1,6 +1,7 @@
 // Volume-averaged fluid, Eqs. (4)-(5): see fluid.hpp for the equations and the scheme.
 #include "fluidbed/solver/cfd/fluid.hpp"
 #include "fluidbed/solver/instability.hpp"
+#include "../target_clones.hpp"
 
 #include <algorithm>
 #include <tuple>
@@ -486,6 +487,56 @@ void FluidSolver::assemble_pressure(const FluidStepInput& in) {
       values[y_off_lr_[f]] -= t;
       values[y_off_rl_[f]] -= t;
     }
+  diag_.resize(static_cast<std::size_t>(grid_.cells()));
+  for (int c = 0; c < grid_.cells(); ++c) diag_[c] = values[diag_index_[c]];
+}
+
+// y = A x from the matrix's stencil (the diagonal, and -T_f to the neighbour across each face),
+// the terms in a fixed order per cell: diagonal, left, right, below, above. The interior cells
+// of a row take a loop without branches (vectorised).
+FLUIDBED_CLONES void FluidSolver::pressure_product(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+  const int nx = grid_.nx, ny = grid_.ny, nxf = grid_.x_faces_per_row();
+  const double* xv = x.data();
+  double* yv = y.data();
+  const double* d = diag_.data();
+  const double* tx = t_x_.data();
+  const double* ty = t_y_.data();
+  for (int j = 0; j < ny; ++j) {
+    const bool below = j > 0, above = j < ny - 1;
+    const int row = j * nx;
+    const auto edge = [&](int i) __attribute__((always_inline)) {
+      const int c = row + i;
+      double s = d[c] * xv[c];
+      const int l = left_cell_of_xface(i), fr = right_xface_of_cell(i);
+      const int r = right_cell_of_xface(fr);
+      if (l >= 0 && l != i) s -= tx[xface(i, j)] * xv[row + l];
+      if (r >= 0 && r != i) s -= tx[xface(fr, j)] * xv[row + r];
+      if (below) s -= ty[yface(i, j)] * xv[c - nx];
+      if (above) s -= ty[yface(i, j + 1)] * xv[c + nx];
+      yv[c] = s;
+    };
+    edge(0);
+    // Interior cells 1 .. nx-2: left face i (cell i-1), right face i+1 (cell i+1).
+    const double* t_row = tx + j * nxf;
+    const double* t_below = ty + j * nx;
+    const double* t_above = ty + (j + 1) * nx;
+    if (below && above) {
+      for (int i = 1; i < nx - 1; ++i) {
+        const int c = row + i;
+        yv[c] = d[c] * xv[c] - t_row[i] * xv[c - 1] - t_row[i + 1] * xv[c + 1] -
+                t_below[i] * xv[c - nx] - t_above[i] * xv[c + nx];
+      }
+    } else {
+      for (int i = 1; i < nx - 1; ++i) {
+        const int c = row + i;
+        double s = d[c] * xv[c] - t_row[i] * xv[c - 1] - t_row[i + 1] * xv[c + 1];
+        if (below) s -= t_below[i] * xv[c - nx];
+        if (above) s -= t_above[i] * xv[c + nx];
+        yv[c] = s;
+      }
+    }
+    if (nx > 1) edge(nx - 1);
+  }
 }
 
 // The iterative solvers' tolerance: the domain sum of the continuity residual <=
@@ -510,10 +561,13 @@ bool FluidSolver::factorise(const Eigen::SparseMatrix<double>& m) {
   return cholesky_.info() == Eigen::Success;
 }
 
-// x = M^-1 b for the factorised M.
-void FluidSolver::factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
-  if (row_blocks_) row_factor_.solve(b, x);
-  else x = cholesky_.solve(b);
+// x = M^-1 b for the factorised M (preconditioner: the row factor's float copy, for the CG).
+void FluidSolver::factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool preconditioner) const {
+  if (row_blocks_)
+    row_factor_.solve(b, x, preconditioner ? RowBlockFactor::Precision::preconditioner
+                                           : RowBlockFactor::Precision::exact);
+  else
+    x = cholesky_.solve(b);
 }
 
 // The factor of the current matrix and the direct solve.
@@ -549,8 +603,8 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
     solution_ = cg_.solveWithGuess(rhs_, p);
     rep.iterations = static_cast<int>(cg_.iterations());
   }
-  residual_work_ = rhs_;
-  residual_work_.noalias() -= matrix_ * solution_;
+  pressure_product(solution_, residual_work_);
+  residual_work_ = rhs_ - residual_work_;
   rep.residual = rhs_norm > 0 ? residual_work_.norm() / rhs_norm : residual_work_.norm();
   p = solution_;
 }
@@ -562,23 +616,24 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
 bool FluidSolver::solve_lagged(double tol) {
   const Eigen::Map<const Eigen::VectorXd> p_old(p_.data(), grid_.cells());
   solution_ = p_old;
-  pcg_r_ = rhs_;
-  pcg_r_.noalias() -= matrix_ * solution_;
+  pcg_q_.resize(grid_.cells());
+  pressure_product(solution_, pcg_q_);
+  pcg_r_ = rhs_ - pcg_q_;
   const double target = tol * rhs_.norm();
   double r_norm = pcg_r_.norm();
   int it = 0;
   if (r_norm > target) {
-    factor_solve(pcg_r_, pcg_z_);
+    factor_solve(pcg_r_, pcg_z_, true);
     pcg_d_ = pcg_z_;
     double rz = pcg_r_.dot(pcg_z_);
     for (it = 1; it <= lagged_max_iterations; ++it) {
-      pcg_q_.noalias() = matrix_ * pcg_d_;
+      pressure_product(pcg_d_, pcg_q_);
       const double alpha = rz / pcg_d_.dot(pcg_q_);
       solution_ += alpha * pcg_d_;
       pcg_r_ -= alpha * pcg_q_;
       r_norm = pcg_r_.norm();
       if (r_norm <= target) break;
-      factor_solve(pcg_r_, pcg_z_);
+      factor_solve(pcg_r_, pcg_z_, true);
       const double rz_new = pcg_r_.dot(pcg_z_);
       pcg_d_ = pcg_z_ + (rz_new / rz) * pcg_d_;
       rz = rz_new;

@@ -70,20 +70,21 @@ FLUIDBED_CLONES void dense_inverse_from_factor(const double* l, Index n, double*
 // out = base + S y (base null: out = S y) for S symmetric, stored as nx columns of ld values
 // (ld a multiple of lanes, the rows beyond nx zero): the columns in ascending order, each an axpy
 // into accumulators held in registers, chunks of lanes x C rows at a time.
-template <Index C>
-[[gnu::always_inline]] inline void product_chunk(const double* s, Index ld, const double* y,
+template <Index C, class Value>
+[[gnu::always_inline]] inline void product_chunk(const Value* s, Index ld, const double* y,
                                                  Index nx, const double* base, double* out) {
   double acc[lanes * C];
   for (Index k = 0; k < lanes * C; ++k) acc[k] = base ? base[k] : 0.0;
   for (Index b = 0; b < nx; ++b) {
     const double y_b = y[b];
-    const double* col = s + b * ld;
-    for (Index k = 0; k < lanes * C; ++k) acc[k] += col[k] * y_b;
+    const Value* col = s + b * ld;
+    for (Index k = 0; k < lanes * C; ++k) acc[k] += double(col[k]) * y_b;
   }
   for (Index k = 0; k < lanes * C; ++k) out[k] = acc[k];
 }
 
-[[gnu::always_inline]] inline void symmetric_product(const double* s, Index ld, const double* y,
+template <class Value>
+[[gnu::always_inline]] inline void symmetric_product(const Value* s, Index ld, const double* y,
                                                      Index nx, const double* base, double* out) {
   constexpr Index wide = 4;
   Index a = 0;
@@ -94,8 +95,10 @@ template <Index C>
 
 // The forward and backward sweeps (header) on rows of ld values: w holds the forward w_j, x the
 // result, row one row of work.
-FLUIDBED_CLONES void sweeps(const double* inverse, const double* coupling, const double* r,
-                            double* x, double* w, double* row, Index nx, Index ld, Index ny) {
+template <class Value>
+[[gnu::always_inline]] inline void sweeps(const Value* inverse, const double* coupling,
+                                          const double* r, double* x, double* w, double* row,
+                                          Index nx, Index ld, Index ny) {
   const Index block = nx * ld;
   for (Index j = 0; j < ny; ++j) {
     const double* r_j = r + j * nx;
@@ -117,6 +120,15 @@ FLUIDBED_CLONES void sweeps(const double* inverse, const double* coupling, const
   }
 }
 
+FLUIDBED_CLONES void sweeps_double(const double* inverse, const double* coupling, const double* r,
+                                   double* x, double* w, double* row, Index nx, Index ld, Index ny) {
+  sweeps(inverse, coupling, r, x, w, row, nx, ld, ny);
+}
+FLUIDBED_CLONES void sweeps_float(const float* inverse, const double* coupling, const double* r,
+                                  double* x, double* w, double* row, Index nx, Index ld, Index ny) {
+  sweeps(inverse, coupling, r, x, w, row, nx, ld, ny);
+}
+
 }  // namespace
 
 bool RowBlockFactor::factorise(const Eigen::SparseMatrix<double>& A, int nx, int ny) {
@@ -131,6 +143,7 @@ bool RowBlockFactor::factorise(const Eigen::SparseMatrix<double>& A, int nx, int
   const Index block = Index(nx) * nx;
   ld_ = (nx + lanes - 1) / lanes * lanes;
   inverse_.assign(std::size_t(nx * ld_ * ny), 0.0);
+  inverse_float_.assign(inverse_.size(), 0.0f);
   coupling_.assign(std::size_t(nx) * std::size_t(std::max(ny - 1, 0)), 0.0);
   work_.resize(std::size_t(3 * block + nx));
   w_.assign(std::size_t(2 * ld_ * ny + ld_), 0.0);
@@ -169,19 +182,27 @@ bool RowBlockFactor::factorise(const Eigen::SparseMatrix<double>& A, int nx, int
     if (!dense_cholesky(s, nx, col)) return false;
     dense_inverse_from_factor(s, nx, x, inv);
     double* stored = inverse_.data() + j * nx * ld_;
-    for (Index b = 0; b < nx; ++b) std::copy(inv + b * nx, inv + (b + 1) * nx, stored + b * ld_);
+    float* rounded = inverse_float_.data() + j * nx * ld_;
+    for (Index b = 0; b < nx; ++b) {
+      std::copy(inv + b * nx, inv + (b + 1) * nx, stored + b * ld_);
+      for (Index a = 0; a < nx; ++a) rounded[b * ld_ + a] = static_cast<float>(inv[b * nx + a]);
+    }
   }
   ready_ = true;
   return true;
 }
 
-void RowBlockFactor::solve(const Eigen::VectorXd& r, Eigen::VectorXd& x) const {
+void RowBlockFactor::solve(const Eigen::VectorXd& r, Eigen::VectorXd& x, Precision precision) const {
   if (!ready_) throw std::logic_error("RowBlockFactor: solve before a successful factorise");
   const Index n = Index(nx_) * ny_;
   if (r.size() != n) throw std::logic_error("RowBlockFactor: right-hand side of the wrong size");
   double* w = w_.data();
   double* xp = w + ld_ * ny_;
-  sweeps(inverse_.data(), coupling_.data(), r.data(), xp, w, xp + ld_ * ny_, nx_, ld_, ny_);
+  if (precision == Precision::exact)
+    sweeps_double(inverse_.data(), coupling_.data(), r.data(), xp, w, xp + ld_ * ny_, nx_, ld_, ny_);
+  else
+    sweeps_float(inverse_float_.data(), coupling_.data(), r.data(), xp, w, xp + ld_ * ny_, nx_, ld_,
+                 ny_);
   x.resize(n);
   for (Index j = 0; j < ny_; ++j)
     std::copy(xp + j * ld_, xp + j * ld_ + nx_, x.data() + j * nx_);

@@ -1,6 +1,7 @@
 // RowBlockFactor (row_block_factor.hpp): the block LDL^T by rows of cells solves A x = b as the
 // sparse Cholesky factor does, for the pressure matrix's pattern (5-point, walls or a periodic
-// wrap in x), and refuses a matrix that is not SPD. Reference: Eigen's SimplicialLLT on the same
+// wrap in x), its float copy (the CG's preconditioner) within float round-off, and it refuses a
+// matrix that is not SPD. Reference: Eigen's SimplicialLLT on the same
 // matrix; tolerance 1e-12 of max |x| (both are backward stable; cond(A) <= 1e4 here, so the two
 // solutions agree to ~1e-16 x 1e4).
 #include <catch2/catch.hpp>
@@ -21,6 +22,7 @@ using fluidbed::cfd::RowBlockFactor;
 namespace {
 
 constexpr double agreement = 1e-12;  // relative to max |x|, see the header comment
+constexpr double preconditioner_agreement = 1e-5;  // the float copy, see below
 
 // A 5-point matrix on nx x ny cells with random positive couplings in [0.1, 10] (the range of
 // the pressure equation's T_f between bed and freeboard) and a Dirichlet-like extra diagonal on
@@ -82,6 +84,12 @@ TEST_CASE("the row-block factor solves the 5-point pressure matrix as the sparse
     CHECK(max_abs(x - reference) <= agreement * max_abs(reference));
     // and the residual itself, independent of the reference
     CHECK(max_abs(A * x - b) <= agreement * max_abs(b) * 1e2);
+    // The preconditioner's sweeps on the inverses rounded to float: within float round-off
+    // (6e-8) times the growth through the ny sweeps of this matrix (cond <= 1e4): 1e-5.
+    Eigen::VectorXd x_pre;
+    rows.solve(b, x_pre, RowBlockFactor::Precision::preconditioner);
+    CHECK(max_abs(x_pre - reference) <= preconditioner_agreement * max_abs(reference));
+    if (c.nx * c.ny > 1) CHECK(max_abs(x_pre - x) > 0.0);  // it is the rounded copy
   }
 }
 

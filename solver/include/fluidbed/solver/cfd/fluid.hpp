@@ -304,6 +304,7 @@ class FluidSolver {
   std::vector<double> a_u_, a_v_;          // A_f
   std::vector<double> ustar_, vstar_;      // R_f / A_f
   std::vector<double> t_x_, t_y_;          // T_f
+  std::vector<double> diag_;               // the pressure matrix's diagonal, per cell
   // Pressure equation.
   Eigen::SparseMatrix<double> matrix_;
   Eigen::VectorXd rhs_, solution_, residual_work_;
@@ -324,8 +325,9 @@ class FluidSolver {
   bool row_blocks_ = false;
   RowBlockFactor row_factor_;
   bool factorise(const Eigen::SparseMatrix<double>& m);
-  void factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+  void factor_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool preconditioner = false) const;
   bool solve_lagged(double tol);
+  void pressure_product(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
   double iterative_tolerance(const FluidStepReport& rep, double rhs_norm) const;
   void factorise_and_solve();
 };

@@ -29,8 +29,12 @@ class RowBlockFactor {
   /// adjacent rows may be non-zero; A symmetric). Returns false where A is not numerically SPD
   /// (a pivot of some S_j not positive and finite); the factor is then unusable.
   bool factorise(const Eigen::SparseMatrix<double>& A, int nx, int ny);
+  /// exact: x = A^-1 r to round-off. preconditioner: the same sweeps on the inverses rounded to
+  /// float (half the memory traffic), x = M^-1 r for an SPD M within ~1e-7 of A: for a
+  /// preconditioned CG, whose own residual sets the accuracy.
+  enum class Precision { exact, preconditioner };
   /// x = A^-1 r for the factorised A (x and r may not alias).
-  void solve(const Eigen::VectorXd& r, Eigen::VectorXd& x) const;
+  void solve(const Eigen::VectorXd& r, Eigen::VectorXd& x, Precision precision = Precision::exact) const;
   bool ready() const { return ready_; }
 
  private:
@@ -38,6 +42,7 @@ class RowBlockFactor {
   std::ptrdiff_t ld_ = 0;  ///< stored values per column of a block: nx padded to whole registers
   bool ready_ = false;
   std::vector<double> inverse_;   ///< S_j^-1, ny blocks of nx columns of ld (symmetric, whole)
+  std::vector<float> inverse_float_;  ///< inverse_ rounded to float (Precision::preconditioner)
   std::vector<double> coupling_;  ///< t_j, (ny - 1) rows of nx: -A(cell(i, j), cell(i, j + 1))
   std::vector<double> work_;      ///< the dense Schur complement and its factor (nx x nx each)
   mutable std::vector<double> w_;  ///< the sweeps' w_j and x_j (ny rows of ld each) and one row
