@@ -20,6 +20,14 @@ if(BUILD_TESTING)
   catch_discover_tests(dem_unit_tests TEST_PREFIX "dem:")
 endif()
 
+# The instruction-set clones clear the upper vector state before they return (objdump on the
+# library; GCC on x86-64 builds the clones, target_clones.hpp).
+if(BUILD_TESTING AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME "solver:every AVX clone ends with vzeroupper"
+           COMMAND ${FLUIDBED_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_clone_vzeroupper.py
+                   $<TARGET_FILE:fluidbed_solver>)
+endif()
+
 # Scenes shipped with the solver (`fluidbed run water-glass`), and the TOML reader.
 target_link_libraries(fluidbed_solver PUBLIC tomlplusplus::tomlplusplus)
 set_source_files_properties(src/scene.cpp PROPERTIES

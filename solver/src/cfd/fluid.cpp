@@ -841,6 +841,20 @@ double FluidSolver::dpdy_cell(int c) const {
   return (p_[cell(i, j + 1)] - p_[cell(i, j - 1)]) / (2 * dy);
 }
 
+void FluidSolver::cell_fields(std::span<double> ux, std::span<double> uy, std::span<double> dpdx,
+                              std::span<double> dpdy) const {
+  const std::size_t n = static_cast<std::size_t>(grid_.cells());
+  if (ux.size() != n || uy.size() != n || dpdx.size() != n || dpdy.size() != n)
+    throw std::invalid_argument("cell_fields: each field needs one value per cell (" +
+                                std::to_string(n) + ")");
+  for (int c = 0; c < grid_.cells(); ++c) {  // the accessors below, inlined here
+    ux[std::size_t(c)] = ux_cell(c);
+    uy[std::size_t(c)] = uy_cell(c);
+    dpdx[std::size_t(c)] = dpdx_cell(c);
+    dpdy[std::size_t(c)] = dpdy_cell(c);
+  }
+}
+
 double FluidSolver::superficial_vy(int i, int j) const {
   const int f = yface(i, j);
   return eps_fy_new_[f] * v_[f];

@@ -458,15 +458,7 @@ std::string CoupledRun::description() const {
   return s.str();
 }
 
-void CoupledRun::refresh_cell_fields() {
-  for (std::size_t c = 0; c < eps_.size(); ++c) {
-    const int ci = static_cast<int>(c);
-    ux_[c] = fluid_->ux_cell(ci);
-    uy_[c] = fluid_->uy_cell(ci);
-    dpdx_[c] = fluid_->dpdx_cell(ci);
-    dpdy_[c] = fluid_->dpdy_cell(ci);
-  }
-}
+void CoupledRun::refresh_cell_fields() { fluid_->cell_fields(ux_, uy_, dpdx_, dpdy_); }
 
 void CoupledRun::interval_step() {
   auto& p = dem_->particles();

@@ -246,6 +246,9 @@ class FluidSolver {
   /// uses the Dirichlet value p = 0 at distance dy/2.
   double dpdx_cell(int c) const;
   double dpdy_cell(int c) const;
+  /// ux_cell, uy_cell, dpdx_cell and dpdy_cell of every cell, in one pass (the same values).
+  void cell_fields(std::span<double> ux, std::span<double> uy, std::span<double> dpdx,
+                   std::span<double> dpdy) const;
   /// Superficial velocity eps_f v_f on y-face (i, j) [m/s].
   double superficial_vy(int i, int j) const;
   /// Mean pressure of cell row j [Pa].
