@@ -170,10 +170,11 @@ std::vector<Param> build_table() {
            "particle-to-cell weights: exact sphere-cell volumes, or a linear-hat kernel"),
       text(FIELD(fluid, pressure_solver), "lagged-cholesky",
            {"lagged-cholesky", "cholesky", "conjugate-gradient"},
-           "pressure equation: conjugate gradients preconditioned by the Cholesky factor of a "
+           "pressure equation: conjugate gradients preconditioned by the exact factor of a "
            "matrix at most 16 fluid steps old (refactorised when a solve needs more than 4 "
-           "iterations), to the mass-balance target; a Cholesky factorisation every step "
-           "(exact to round-off; on the paper's water bed 1.6x the lagged solver's cost); or "
+           "iterations), to the mass-balance target; an exact factorisation every step "
+           "(exact to round-off; costlier: on the paper's water grid a factorisation takes "
+           "about 0.8 ms, the lagged solver's 4 iterations about 0.1 ms); or "
            "incomplete-Cholesky CG (slowest: 150 iterations there)"),
       number(FIELD(fluid, eps_floor), "-", 0.25, 0, 1, "lower limit of the cell voidage", false, false),
       number(FIELD(fluid, eps_ceiling), "-", 1.0, 0, 1, "upper limit of the cell voidage", false, true),

@@ -48,9 +48,10 @@
 //   T_f = area_f (eps_f^{n+1})^2 / (A_f h_f),   u*_f = R_f / A_f,
 // h_f the distance of the two pressure points (dx, dy; dy/2 at the outlet, where the neighbour
 // is the Dirichlet value p = 0). The matrix pattern is fixed; its values change each step. It is
-// solved by CG preconditioned by the Cholesky factor of a recent matrix (lagged_cholesky, the
-// scenes' default), by a Cholesky factorisation every step (Eigen SimplicialLLT, symbolic
-// analysis once; the constructor's default) or by Eigen's ConjugateGradient +
+// solved by CG preconditioned by the exact factor of a recent matrix (lagged_cholesky, the
+// scenes' default), by an exact factorisation every step (by rows of cells, RowBlockFactor, up
+// to max_row_block_cells per row; beyond, Eigen SimplicialLLT, symbolic analysis once; the
+// constructor's default) or by Eigen's ConjugateGradient +
 // IncompleteCholesky, both CGs warm-started from the previous p; see PressureSolverKind for the
 // measured choice. The CG tolerance is set each step so that the continuity residual summed over
 // the domain is below mass_balance_target times the flux scale (|inflow| + |sum_c d(eps)/dt
@@ -128,6 +129,14 @@ enum class SideWall { no_slip, free_slip };
 /// (36 x 100, 15000 particles, one thread, 2026-12-16): 4.4 iterations per solve on average,
 /// the pressure solve from 6 % to 3.8 % of a coupled run's wall time, the largest fluid mass
 /// balance of a 0.06 s run 2.4e-13 (cholesky: 5e-14).
+///
+/// The factor (cholesky, and lagged_cholesky's): on grids up to max_row_block_cells wide, by
+/// rows of cells (RowBlockFactor: dense Schur-complement inverses; the CG preconditions with
+/// their float copy); wider grids take Eigen's SimplicialLLT (AMD ordering, analysed once). The
+/// CG's matrix product runs on the 5-point stencil (pressure_product). Measured on the paper's
+/// water bed (36 x 100, one thread, 2026-12-23, `fluidbed run water-glass --duration 0.1`): 4
+/// CG iterations per lagged solve, the pressure solve about 2 % of the run's wall time
+/// (4.5 % with the sparse factor), the largest mass balance 7.4e-13.
 enum class PressureSolverKind { cholesky, conjugate_gradient, lagged_cholesky };
 
 /// "cholesky", "conjugate-gradient" or "lagged-cholesky" (the scene key fluid.pressure_solver);

@@ -13,10 +13,17 @@
 //   backward: x_ny-1 = w_ny-1,    x_j = w_j + S_j^-1 (t_j o x_j+1),
 // (o: the element-wise product). The factor keeps the dense inverses S_j^-1 (from the Cholesky
 // factor of S_j, S_j^-1 = L^-T L^-1): a solve is 2 ny - 1 dense nx x nx products, axpy by axpy
-// over contiguous columns (vectorised, no reduction: the same bits on every instruction set and
-// thread count). Cost: nx^3 ny to factorise, 2 nx^2 ny multiply-adds per solve, nx^2 ny doubles
-// of memory; it serves narrow grids (the project's beds: nx <= 36), where a sparse factor's
-// triangular solves, with their scattered accesses, are slower (see FluidSolver).
+// over contiguous columns into accumulators held in registers (vectorised, no reduction: the
+// same bits on every instruction set and thread count). A copy of the inverses rounded to float
+// serves as the lagged CG's preconditioner (Precision::preconditioner: half the memory traffic;
+// an SPD M within float round-off of A, and the CG's own residual sets the accuracy); the direct
+// solve keeps the doubles. Cost: about nx^3 ny / 2 multiply-adds to factorise, 2 nx^2 ny per
+// solve, 1.5 nx^2 ny doubles of memory. It serves narrow grids (FluidSolver takes it up to
+// max_row_block_cells = 64 cells per row; the project's beds have nx <= 36). Measured on the
+// paper's water grid (36 x 100, one thread, this project's 2-core AMD EPYC VM, 2026-12-23):
+// factorise 0.78 ms, solve 33 us; the sparse AMD factor it replaced (62161 non-zeros in L) took
+// about 2.3 ms to factorise and 90 us per solve, scattered accesses bounding its triangular
+// solves.
 #include <Eigen/SparseCore>
 
 #include <vector>
