@@ -2155,7 +2155,14 @@ std::vector<Expectation> fit_expectations(const std::string& group) {
   return {scatter_limited("u_D-intercept-paper-method", {0.0375387, 0.0354116, 0.0321668},
                           "The extrapolation to u_mf of four rain-down speeds (2250 particles "
                           "each) amplifies their seed scatter of 5-15 %; the tracked method's "
-                          "intercept is the bounded one.")};
+                          "intercept is the bounded one."),
+          // Seeds 1-3 of 72b0b44's solver (the row-block pressure factor): 0.925, 0.978, 0.980;
+          // earlier solvers' realisations read 0.974-0.999 (quick-seeds.json, the gold).
+          scatter_by_realisations("fit-r2-paper-method", "difelice",
+                                  {0.92461688, 0.97812700, 0.97989568},
+                                  "seeds 1-3 of 72b0b44's solver", "",
+                                  "A line through four speeds that scatter from seed to seed by "
+                                  "5-15 %: at seed 1 the 1.45 u_mf speed sits above the line.")};
 }
 
 /// The expectations of a transition group's u_mb bracket (a group not listed: pass). The
