@@ -609,8 +609,8 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
   p = solution_;
 }
 
-// Conjugate gradients on the current matrix, preconditioned by the exact factor of a matrix of
-// at most lagged_refactor_every steps before (the voidage and drag move little per step, so
+// Conjugate gradients on the current matrix, preconditioned by the factor (on the row-block path
+// its float copy) of a matrix of at most lagged_refactor_every steps before (the voidage and drag move little per step, so
 // M^-1 A is close to I), warm-started from the previous pressure. False where it has not
 // reached tol within lagged_max_iterations: the caller then factorises the current matrix.
 bool FluidSolver::solve_lagged(double tol) {

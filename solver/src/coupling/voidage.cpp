@@ -112,6 +112,8 @@ double sphere_box_volume(double R, double x0, double x1, double y0, double y1) {
 
 /// Up to this many slots per particle the sums run over every slot (see slots_in_sums).
 constexpr std::size_t max_slots_summed_whole = 4;
+/// Slots the exact weights' one-face case writes (exact_weights, weights_block).
+constexpr std::size_t exact_min_slots = 2;
 
 CellWeights::CellWeights(const CellGrid& grid, VoidageMethod method, double max_radius)
     : grid_(grid), method_(method) {
@@ -128,15 +130,19 @@ CellWeights::CellWeights(const CellGrid& grid, VoidageMethod method, double max_
   span_y_ = std::max(method == VoidageMethod::kernel ? std::min(2, grid.ny) : 1,
                      reach(2 * max_radius, grid.dy(), grid.ny));
   slots_ = static_cast<std::size_t>(span_x_ * span_y_);
-  // The kernel always writes its 2 x 2 hat (folded onto one cell where nx or ny is 1).
+  // The kernel always writes its 2 x 2 hat (folded onto one cell where nx or ny is 1); the exact
+  // weights' one-face case always writes two slots (the second weight 0 for a sphere inside one
+  // cell), so a 1 x 1 grid still gets two.
   if (method == VoidageMethod::kernel) slots_ = std::max(slots_, kernel_slots);
+  if (method == VoidageMethod::exact) slots_ = std::max(slots_, exact_min_slots);
   all_slots_in_sums_ = slots_ <= max_slots_summed_whole;
 }
 
 void CellWeights::update(std::span<const double> x, std::span<const double> y,
                          std::span<const double> radius) {
   const std::size_t n = x.size();
-  // Every slot is written below (the unused ones as cell 0, weight 0): no clearing pass.
+  // Every slot is written below (the unused ones weight 0, on the particle's first cell for the
+  // exact weights, cell 0 for the kernel's): no clearing pass.
   cell_.resize(n * slots_);
   weight_.resize(n * slots_);
   used_.resize(n);
@@ -229,8 +235,9 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   // Every slot first holds weight 0 on the particle's first cell (clamped into the grid): the
   // used ones are overwritten below. A sum over all slots then adds 0 to one of the particle's
   // own cells, not to one cell shared by every particle (slots_in_sums).
-  const int own_cell = std::clamp(j_lo, 0, grid_.ny - 1) * grid_.nx +
-                       std::clamp(i_first, 0, grid_.nx - 1);
+  const int own_column = grid_.periodic_x ? ((i_first % grid_.nx) + grid_.nx) % grid_.nx
+                                          : std::clamp(i_first, 0, grid_.nx - 1);
+  const int own_cell = std::clamp(j_lo, 0, grid_.ny - 1) * grid_.nx + own_column;
   for (std::size_t k = 0; k < slots_; ++k) {
     cell_[base + k] = own_cell;
     weight_[base + k] = 0.0;

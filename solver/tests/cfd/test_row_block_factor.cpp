@@ -2,8 +2,9 @@
 // sparse Cholesky factor does, for the pressure matrix's pattern (5-point, walls or a periodic
 // wrap in x), its float copy (the CG's preconditioner) within float round-off, and it refuses a
 // matrix that is not SPD. Reference: Eigen's SimplicialLLT on the same
-// matrix; tolerance 1e-12 of max |x| (both are backward stable; cond(A) <= 1e4 here, so the two
-// solutions agree to ~1e-16 x 1e4).
+// matrix; tolerance 1e-12 of max |x| (both are backward stable; cond(A) is up to about 1e5 here
+// (36 x 100, couplings 0.1-10, the outlet row the only Dirichlet one), so the two solutions
+// agree to ~1e-16 x 1e5).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -85,7 +86,7 @@ TEST_CASE("the row-block factor solves the 5-point pressure matrix as the sparse
     // and the residual itself, independent of the reference
     CHECK(max_abs(A * x - b) <= agreement * max_abs(b) * 1e2);
     // The preconditioner's sweeps on the inverses rounded to float: within float round-off
-    // (6e-8) times the growth through the ny sweeps of this matrix (cond <= 1e4): 1e-5.
+    // (6e-8) times the growth through the ny sweeps of this matrix (cond up to ~1e5): 1e-5.
     Eigen::VectorXd x_pre;
     rows.solve(b, x_pre, RowBlockFactor::Precision::preconditioner);
     CHECK(max_abs(x_pre - reference) <= preconditioner_agreement * max_abs(reference));
@@ -127,6 +128,11 @@ TEST_CASE("grids wider than the row-block limit take the sparse factor and agree
   FluidSolver chol(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::cholesky);
   FluidSolver lagged(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::lagged_cholesky);
   for (auto* s : {&cg, &chol, &lagged}) s->initialise_hydrostatic(eps_old, U_in);
+  CHECK_FALSE(chol.pressure_factor_by_rows());
+  CHECK_FALSE(lagged.pressure_factor_by_rows());
+  const FluidGrid narrow{max_row_block_cells, ny, 0.002 * max_row_block_cells, 0.012, 0.002, false};
+  CHECK(FluidSolver(narrow, {rho, mu}, SideWall::no_slip, PressureSolverKind::cholesky)
+            .pressure_factor_by_rows());
   REQUIRE(cg.step(in).iterations > 0);
   REQUIRE(chol.step(in).iterations == 0);
   lagged.step(in);

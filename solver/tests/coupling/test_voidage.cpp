@@ -296,3 +296,28 @@ TEST_CASE("sphere slab volume: the sphere, its half and a partition", "[voidage]
   CHECK(sphere_slab_volume(0.0, R, -0.3 * R, 0.5 * R) ==
         Approx(brute_force(R, -R, R, -0.3 * R, 0.5 * R)).epsilon(1e-4));
 }
+
+TEST_CASE("exact weights on a 1 x 1 grid: every particle whole in the one cell, within its slots",
+          "[voidage]") {
+  // One cell: each sphere lies whole in it (weight 1 to round-off, V (1/V)); the one-face case
+  // writes two slots, so the weights must own two per particle (a write past the last
+  // particle's slots would corrupt the heap or the next block's first particle: 300 particles
+  // span two blocks of 256). Reference: the solid volume, exact.
+  const CellGrid grid{1, 1, 0.02, 0.02, 2e-4, false};
+  const double R = 1e-4;
+  CellWeights w(grid, VoidageMethod::exact, R);
+  REQUIRE(w.slots() >= 2);
+  const int n = 300;
+  std::vector<double> x(n), y(n), r(n, R);
+  for (int i = 0; i < n; ++i) {
+    x[i] = R + (grid.width - 2 * R) * ((i * 37) % 101) / 100.0;
+    y[i] = R + (grid.height - 2 * R) * ((i * 53) % 97) / 96.0;
+  }
+  w.update(x, y, r);
+  std::vector<double> one{1.0};
+  for (int i = 0; i < n; ++i) CHECK(w.at_particle(static_cast<std::size_t>(i), one) == Approx(1.0).epsilon(1e-15));
+  std::vector<double> eps;
+  w.voidage(r, 0.0, 1.0, eps);
+  const double solid = n * 4.0 / 3.0 * pi * R * R * R;
+  CHECK(eps[0] == Approx(1.0 - solid / grid.cell_volume()).epsilon(1e-13));
+}

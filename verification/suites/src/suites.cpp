@@ -2160,7 +2160,8 @@ std::vector<Expectation> fit_expectations(const std::string& group) {
           // earlier solvers' realisations read 0.974-0.999 (quick-seeds.json, the gold).
           scatter_by_realisations("fit-r2-paper-method", "difelice",
                                   {0.92461688, 0.97812700, 0.97989568},
-                                  "seeds 1-3 of 72b0b44's solver", "",
+                                  "seeds 1-3 of 72b0b44's solver",
+                                  " (verification/suites/README.md)",
                                   "A line through four speeds that scatter from seed to seed by "
                                   "5-15 %: at seed 1 the 1.45 u_mf speed sits above the line.")};
 }

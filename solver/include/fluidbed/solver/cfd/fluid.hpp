@@ -48,8 +48,8 @@
 //   T_f = area_f (eps_f^{n+1})^2 / (A_f h_f),   u*_f = R_f / A_f,
 // h_f the distance of the two pressure points (dx, dy; dy/2 at the outlet, where the neighbour
 // is the Dirichlet value p = 0). The matrix pattern is fixed; its values change each step. It is
-// solved by CG preconditioned by the exact factor of a recent matrix (lagged_cholesky, the
-// scenes' default), by an exact factorisation every step (by rows of cells, RowBlockFactor, up
+// solved by CG preconditioned by the factor of a recent matrix (lagged_cholesky, the scenes'
+// default; on the row-block path the factor's float copy), by an exact factorisation every step (by rows of cells, RowBlockFactor, up
 // to max_row_block_cells per row; beyond, Eigen SimplicialLLT, symbolic analysis once; the
 // constructor's default) or by Eigen's ConjugateGradient +
 // IncompleteCholesky, both CGs warm-started from the previous p; see PressureSolverKind for the
@@ -122,7 +122,8 @@ enum class SideWall { no_slip, free_slip };
 /// default, the unit tests' reference).
 ///
 /// lagged_cholesky (the scenes' default, fluid.pressure_solver = "lagged-cholesky"): CG on the
-/// current matrix preconditioned by the exact factor of the matrix of at most 16 steps before,
+/// current matrix preconditioned by the factor of the matrix of at most 16 steps before (its
+/// float copy on the row-block path, below),
 /// warm-started from the last pressure, to the same mass-balance tolerance as
 /// conjugate_gradient; refactorised when the factor is 16 steps old, when a solve needed more
 /// than 4 iterations, or when one does not converge in 20. Measured on the paper's water bed
@@ -255,6 +256,9 @@ class FluidSolver {
   /// uses the Dirichlet value p = 0 at distance dy/2.
   double dpdx_cell(int c) const;
   double dpdy_cell(int c) const;
+  /// Whether the pressure factor is taken by rows of cells (nx <= max_row_block_cells), else
+  /// sparse.
+  bool pressure_factor_by_rows() const { return row_blocks_; }
   /// ux_cell, uy_cell, dpdx_cell and dpdy_cell of every cell, in one pass (the same values).
   void cell_fields(std::span<double> ux, std::span<double> uy, std::span<double> dpdx,
                    std::span<double> dpdy) const;

@@ -40,7 +40,8 @@ class RowBlockFactor {
   /// float (half the memory traffic), x = M^-1 r for an SPD M within ~1e-7 of A: for a
   /// preconditioned CG, whose own residual sets the accuracy.
   enum class Precision { exact, preconditioner };
-  /// x = A^-1 r for the factorised A (x and r may not alias).
+  /// x = A^-1 r for the factorised A (x and r may not alias). Not thread-safe: the sweeps work in
+  /// the factor's own buffers (one solve at a time per factor).
   void solve(const Eigen::VectorXd& r, Eigen::VectorXd& x, Precision precision = Precision::exact) const;
   bool ready() const { return ready_; }
 
