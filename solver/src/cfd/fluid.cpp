@@ -83,6 +83,8 @@ FluidSolver::FluidSolver(FluidGrid grid, FluidProperties props, SideWall side_wa
   rhs_.setZero(n);
   solution_.setZero(n);
   residual_work_.setZero(n);
+  pcg_q_.setZero(n);
+  diag_.assign(static_cast<std::size_t>(n), 0.0);
 
   // Fixed pattern of the pressure matrix: diagonal plus one pair per face between two cells.
   std::vector<Eigen::Triplet<double>> triplets;
@@ -487,7 +489,6 @@ void FluidSolver::assemble_pressure(const FluidStepInput& in) {
       values[y_off_lr_[f]] -= t;
       values[y_off_rl_[f]] -= t;
     }
-  diag_.resize(static_cast<std::size_t>(grid_.cells()));
   for (int c = 0; c < grid_.cells(); ++c) diag_[c] = values[diag_index_[c]];
 }
 
@@ -610,13 +611,12 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
 }
 
 // Conjugate gradients on the current matrix, preconditioned by the factor (on the row-block path
-// its float copy) of a matrix of at most lagged_refactor_every steps before (the voidage and drag move little per step, so
-// M^-1 A is close to I), warm-started from the previous pressure. False where it has not
+// its float copy) of a matrix of at most lagged_refactor_every steps before (the voidage and drag
+// move little per step, so M^-1 A is close to I), warm-started from the previous pressure. False where it has not
 // reached tol within lagged_max_iterations: the caller then factorises the current matrix.
 bool FluidSolver::solve_lagged(double tol) {
   const Eigen::Map<const Eigen::VectorXd> p_old(p_.data(), grid_.cells());
   solution_ = p_old;
-  pcg_q_.resize(grid_.cells());
   pressure_product(solution_, pcg_q_);
   pcg_r_ = rhs_ - pcg_q_;
   const double target = tol * rhs_.norm();

@@ -49,9 +49,10 @@
 // h_f the distance of the two pressure points (dx, dy; dy/2 at the outlet, where the neighbour
 // is the Dirichlet value p = 0). The matrix pattern is fixed; its values change each step. It is
 // solved by CG preconditioned by the factor of a recent matrix (lagged_cholesky, the scenes'
-// default; on the row-block path the factor's float copy), by an exact factorisation every step (by rows of cells, RowBlockFactor, up
-// to max_row_block_cells per row; beyond, Eigen SimplicialLLT, symbolic analysis once; the
-// constructor's default) or by Eigen's ConjugateGradient +
+// default; on the row-block path the factor's float copy), by an exact factorisation every step
+// (by rows of cells, RowBlockFactor, up to max_row_block_cells per row; beyond, Eigen
+// SimplicialLLT, symbolic analysis once; the constructor's default) or by Eigen's
+// ConjugateGradient +
 // IncompleteCholesky, both CGs warm-started from the previous p; see PressureSolverKind for the
 // measured choice. The CG tolerance is set each step so that the continuity residual summed over
 // the domain is below mass_balance_target times the flux scale (|inflow| + |sum_c d(eps)/dt

@@ -43,7 +43,6 @@ class RowBlockFactor {
   /// x = A^-1 r for the factorised A (x and r may not alias). Not thread-safe: the sweeps work in
   /// the factor's own buffers (one solve at a time per factor).
   void solve(const Eigen::VectorXd& r, Eigen::VectorXd& x, Precision precision = Precision::exact) const;
-  bool ready() const { return ready_; }
 
  private:
   int nx_ = 0, ny_ = 0;
