@@ -170,9 +170,10 @@ std::vector<Param> build_table() {
            "particle-to-cell weights: exact sphere-cell volumes, or a linear-hat kernel"),
       text(FIELD(fluid, pressure_solver), "lagged-cholesky",
            {"lagged-cholesky", "cholesky", "conjugate-gradient"},
-           "pressure equation: conjugate gradients preconditioned by the exact factor of a "
-           "matrix at most 16 fluid steps old (refactorised when a solve needs more than 4 "
-           "iterations), to the mass-balance target; an exact factorisation every step "
+           "pressure equation: conjugate gradients preconditioned by the exact factor of an "
+           "earlier step's matrix (renewed once its growing iterations cost more per step than "
+           "the mean of its cycle, factorisation included), to the mass-balance target; an "
+           "exact factorisation every step "
            "(exact to round-off; costlier: on the paper's water grid a factorisation takes "
            "about 0.8 ms, the lagged solver's 4 iterations about 0.1 ms); or "
            "incomplete-Cholesky CG (slowest: 150 iterations there)"),

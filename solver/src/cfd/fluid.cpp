@@ -29,11 +29,6 @@ constexpr double quarter = 0.25;
 /// CG relative tolerance bounds: below the lower one double precision cannot go.
 constexpr double cg_tolerance_min = 1e-15;
 constexpr double cg_tolerance_max = 1e-8;
-// lagged_cholesky: refactorise after this many steps, or after a solve that needed more than
-// lagged_max_iterations_kept iterations; give up on the lagged factor beyond lagged_max_iterations.
-constexpr long lagged_refactor_every = 16;
-constexpr int lagged_max_iterations_kept = 4;
-constexpr int lagged_max_iterations = 20;
 /// Gravity component along y [m s^-2] (g = (0, -9.81)).
 constexpr double gravity_y = -theory::g;
 
@@ -239,6 +234,7 @@ void FluidSolver::restore(const State& s) {
   step_count_ = s.step;
   factor_values_.clear();
   factor_age_ = s.factor_age;
+  factor_iterations_ = s.factor_iterations;
   last_pcg_iterations_ = s.pcg_iterations;
   if (!s.factor_values.empty()) {
     if (solver_kind_ != PressureSolverKind::lagged_cholesky ||
@@ -586,15 +582,18 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
     factorise_and_solve();
     rep.iterations = 0;
   } else if (solver_kind_ == PressureSolverKind::lagged_cholesky) {
-    const bool stale = factor_values_.empty() || factor_age_ >= lagged_refactor_every ||
-                       last_pcg_iterations_ > lagged_max_iterations_kept;
+    const bool stale = factor_values_.empty() ||
+                       lagged_factor_stale(factor_age_, last_pcg_iterations_, factor_iterations_,
+                                           lagged_factor_cost(grid_.nx));
     if (stale || !solve_lagged(iterative_tolerance(rep, rhs_norm))) {
       factorise_and_solve();
       factor_values_.assign(matrix_.valuePtr(), matrix_.valuePtr() + matrix_.nonZeros());
       factor_age_ = 0;
+      factor_iterations_ = 0;
       last_pcg_iterations_ = 0;
     }
     ++factor_age_;
+    factor_iterations_ += last_pcg_iterations_;
     rep.iterations = last_pcg_iterations_;
   } else {
     if (!pattern_analysed_) cg_.analyzePattern(matrix_);
@@ -611,7 +610,7 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
 }
 
 // Conjugate gradients on the current matrix, preconditioned by the factor (on the row-block path
-// its float copy) of a matrix of at most lagged_refactor_every steps before (the voidage and drag
+// its float copy) of a matrix of at most lagged_max_age steps before (the voidage and drag
 // move little per step, so M^-1 A is close to I), warm-started from the previous pressure. False where it has not
 // reached tol within lagged_max_iterations: the caller then factorises the current matrix.
 bool FluidSolver::solve_lagged(double tol) {

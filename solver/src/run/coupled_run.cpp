@@ -839,7 +839,8 @@ const std::vector<SampleColumn>& columns_table() {
 
 constexpr const char* checkpoint_folder = "checkpoint";
 // 002: the pressure solver's lagged factor (FluidSolver::State) joined the state.
-constexpr char run_checkpoint_magic[8] = {'F', 'B', 'R', 'U', 'N', '0', '0', '2'};
+// 003: and the sum of its lagged solves' iterations (the renewal rule, lagged_factor_policy.hpp).
+constexpr char run_checkpoint_magic[8] = {'F', 'B', 'R', 'U', 'N', '0', '0', '3'};
 
 /// Keeps the header and the first `rows` rows of a CSV file (a resumed run drops what a
 /// killed run wrote after its checkpoint).
@@ -932,7 +933,8 @@ void visit_run_state(IO& io, Run& r) {
   io.pod(r.has_fluid);
   io.vec(r.fluid.u), io.vec(r.fluid.v), io.vec(r.fluid.p), io.vec(r.fluid.eps),
       io.pod(r.fluid.step);
-  io.vec(r.fluid.factor_values), io.pod(r.fluid.factor_age), io.pod(r.fluid.pcg_iterations);
+  io.vec(r.fluid.factor_values), io.pod(r.fluid.factor_age), io.pod(r.fluid.pcg_iterations),
+      io.pod(r.fluid.factor_iterations);
   auto& m = r.summary;
   io.pod(m.dem_steps), io.pod(m.fluid_steps), io.pod(m.coupling_interval),
       io.pod(m.coupling_interval_min), io.pod(m.coupling_interval_changes), io.pod(m.dt_dem),

@@ -155,36 +155,47 @@ struct BumpStepper {
 
 TEST_CASE("the lagged factor solves the pressure equation the direct solver solves",
           "[cfd][mass]") {
-  // 60 steps of the moving bump: the lagged solver refactorises on its schedule (step 0, then
-  // every 16 steps or after a solve of more than 4 iterations) and iterates in between. Both
-  // solve the same SPD system each step, so the pressures agree to the CG tolerance (1e-9 of the
-  // drop, as the CG test above).
+  // 60 steps of the moving bump: the lagged solver refactorises at step 0 and wherever the
+  // renewal rule (lagged_factor_stale, tested against the cheapest cycle in
+  // test_lagged_factor_policy.cpp) says so, and iterates in between. Both solve the same SPD
+  // system each step, so the pressures agree to the CG tolerance (1e-9 of the drop, as the CG
+  // test above).
   const FluidGrid g{16, 48, 0.032, 0.096, 0.002, false};
   FluidSolver lagged(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::lagged_cholesky);
   FluidSolver direct(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::cholesky);
   BumpStepper a(g), b(g);
   lagged.initialise_hydrostatic(a.fields.eps_new, U_in);
   direct.initialise_hydrostatic(b.fields.eps_new, U_in);
-  int refactorised = 0, iterated = 0, most = 0, previous = 0;
+  int refactorised = 0, iterated = 0, most = 0;
+  std::int64_t age = 0, since = 0;  // the rule's inputs, kept here from the reports
+  std::int32_t last_iterations = 0;
   for (int n = 0; n < steps; ++n) {
+    const bool renew = n == 0 || lagged_factor_stale(age, last_iterations, since,
+                                                     lagged_factor_cost(g.nx));
     const FluidStepReport r1 = lagged.step(a.next());
     const FluidStepReport r2 = direct.step(b.next());
     REQUIRE(r2.iterations == 0);
     REQUIRE(r1.mass_balance_relative < mass_tolerance);
+    // The solver renews where the rule says so (a solve beyond lagged_max_iterations would
+    // renew too: none here, most <= 20 below).
+    REQUIRE((r1.iterations == 0) == renew);
+    if (renew) age = since = 0;
+    ++age;
+    since += r1.iterations;
+    last_iterations = r1.iterations;
     (r1.iterations == 0 ? refactorised : iterated) += 1;
     most = std::max(most, r1.iterations);
-    // After a solve of more than 4 iterations the factor is renewed (the bump moves 1 % of a
-    // cell per step, fast for the lagged factor: measured 5-6 iterations one step after a
-    // factorisation, so the solver alternates here; the paper's water bed needs 4.4).
-    if (previous > 4) REQUIRE(r1.iterations == 0);
-    previous = r1.iterations;
     const double drop = direct.pressure_drop();
     for (int c = 0; c < g.cells(); ++c)
       REQUIRE(std::abs(lagged.pressure()[c] - direct.pressure()[c]) < 1e-9 * drop);
   }
-  CHECK(refactorised >= steps / 16);  // the schedule refactorises at least every 16 steps
-  CHECK(iterated >= steps / 3);       // and the lagged factor carries steps in between
-  CHECK(most <= 20);                  // lagged_max_iterations
+  // The bump moves 1 % of a cell per step, fast for a lagged factor: its iterations grow with
+  // the factor's age, so the rule renews it more than once in 60 steps, and the lagged factor
+  // carries most steps.
+  INFO("refactorised " << refactorised << ", iterated " << iterated << ", most " << most);
+  CHECK(refactorised >= 2);
+  CHECK(iterated >= steps / 2);
+  CHECK(most <= lagged_max_iterations);
 }
 
 TEST_CASE("a restored lagged-factor solver continues bitwise", "[cfd][mass]") {
@@ -197,7 +208,8 @@ TEST_CASE("a restored lagged-factor solver continues bitwise", "[cfd][mass]") {
   for (int n = 0; n < 23; ++n) through.step(a.next());
   const FluidSolver::State saved = through.state();
   REQUIRE_FALSE(saved.factor_values.empty());
-  REQUIRE(saved.factor_age > 0);
+  REQUIRE(saved.factor_age > 1);  // mid-cycle: the rule's sum of iterations matters
+  REQUIRE(saved.factor_iterations > 0);
   FluidSolver resumed(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::lagged_cholesky);
   resumed.restore(saved);
   BumpStepper b = a;  // the same inputs from here on

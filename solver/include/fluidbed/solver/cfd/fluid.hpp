@@ -83,6 +83,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fluidbed/solver/cfd/lagged_factor_policy.hpp"
 #include "fluidbed/solver/cfd/row_block_factor.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -123,14 +124,19 @@ enum class SideWall { no_slip, free_slip };
 /// default, the unit tests' reference).
 ///
 /// lagged_cholesky (the scenes' default, fluid.pressure_solver = "lagged-cholesky"): CG on the
-/// current matrix preconditioned by the factor of the matrix of at most 16 steps before (its
-/// float copy on the row-block path, below),
-/// warm-started from the last pressure, to the same mass-balance tolerance as
-/// conjugate_gradient; refactorised when the factor is 16 steps old, when a solve needed more
-/// than 4 iterations, or when one does not converge in 20. Measured on the paper's water bed
-/// (36 x 100, 15000 particles, one thread, 2026-12-16): 4.4 iterations per solve on average,
-/// the pressure solve from 6 % to 3.8 % of a coupled run's wall time, the largest fluid mass
-/// balance of a 0.06 s run 2.4e-13 (cholesky: 5e-14).
+/// current matrix preconditioned by the factor of an earlier step's matrix (its float copy on
+/// the row-block path, below), warm-started from the last pressure, to the same mass-balance
+/// tolerance as conjugate_gradient. The factor is renewed where the iterations it costs have
+/// grown past the mean cost of its cycle, the factorisation's cost included
+/// (lagged_factor_stale, lagged_factor_policy.hpp: iteration counts only, no clocks), when it is
+/// lagged_max_age steps old, or when a solve does not converge in lagged_max_iterations.
+/// Measured on the paper's water bed (36 x 100, one thread, 2026-12-23, `fluidbed run
+/// water-glass --duration 0.1`): 28 factorisations in 1075 steps, 4.9 iterations per lagged
+/// solve (the earlier schedule, renewed at 16 steps or after a solve of more than 4 iterations:
+/// 4 iterations, but a factorisation every other step for the first ~160 steps and every 16
+/// after); fluid 1.21 against 1.28 ms per step. On 3000 particles (the same grid), whose
+/// solves take 5 iterations, the earlier schedule renewed every 2 to 8 steps: 41 factorisations
+/// in 1149 steps now, fluid 0.53 against 0.74-0.77 ms per step.
 ///
 /// The factor (cholesky, and lagged_cholesky's): on grids up to max_row_block_cells wide, by
 /// rows of cells (RowBlockFactor: dense Schur-complement inverses; the CG preconditions with
@@ -226,13 +232,16 @@ class FluidSolver {
     std::vector<double> u, v, p, eps;
     long step = 0;
     /// lagged_cholesky: the matrix values of the factor in use (empty: none yet), its age in
-    /// steps and the last solve's iterations; restore() refactorises from the values.
+    /// steps, the last solve's iterations and the sum of the iterations since the factor
+    /// (lagged_factor_stale's inputs); restore() refactorises from the values.
     std::vector<double> factor_values;
     std::int64_t factor_age = 0;
     std::int32_t pcg_iterations = 0;
+    std::int64_t factor_iterations = 0;
   };
   State state() const {
-    return {u_, v_, p_, eps_, step_count_, factor_values_, factor_age_, last_pcg_iterations_};
+    return {u_, v_, p_, eps_, step_count_, factor_values_, factor_age_, last_pcg_iterations_,
+            factor_iterations_};
   }
   /// Restores a state() of a solver on the same grid; throws std::invalid_argument naming the
   /// field whose size does not match this grid.
@@ -333,10 +342,12 @@ class FluidSolver {
       cg_;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> cholesky_;
   bool pattern_analysed_ = false;
-  // lagged_cholesky: the matrix values the factor was computed from, and its age in steps.
+  // lagged_cholesky: the matrix values the factor was computed from, its age in steps, the last
+  // lagged solve's iterations and their sum since the factor (lagged_factor_policy.hpp).
   std::vector<double> factor_values_;
   std::int64_t factor_age_ = 0;
   std::int32_t last_pcg_iterations_ = 0;
+  std::int64_t factor_iterations_ = 0;
   Eigen::VectorXd pcg_r_, pcg_z_, pcg_d_, pcg_q_;
   /// Narrow grids (nx <= max_row_block_cells) take the factor by rows of cells.
   bool row_blocks_ = false;
