@@ -125,10 +125,15 @@ TEST_CASE("results are bitwise independent of the thread count", "[determinism]"
       s.run(3000);
       return s.particles();
     };
+    // 2 and 3 threads: one range boundary, and a middle range with a halo at its start and
+    // partners beyond its end (the threaded planar sweep's halo, DemSystem::find_halo)
     const Particles a = run(1);
-    const Particles b = run(2);
+    for (int threads : {2, 3}) {
+      INFO("threads " << threads);
+      const Particles b = run(threads);
+      check_same_state(a, b);
+    }
     fluidbed::parallel::set_max_threads(0);
-    check_same_state(a, b);
   }
 }
 
@@ -165,9 +170,12 @@ TEST_CASE("bitwise thread independence holds on periodic and mixed beds", "[dete
         return s.particles();
       };
       const Particles a = run(1);
-      const Particles b = run(2);
+      for (int threads : {2, 3}) {
+        INFO("threads " << threads);
+        const Particles b = run(threads);
+        check_same_state(a, b);
+      }
       fluidbed::parallel::set_max_threads(0);
-      check_same_state(a, b);
       // the pair law ran: contacts existed during the run
       WARN("pair contacts seen in 30 samples: " << touching);
       CHECK(touching > 0);

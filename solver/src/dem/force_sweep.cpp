@@ -12,10 +12,9 @@ namespace fluidbed::dem::sweep {
 namespace {
 
 /// Planar pairs: one lane per slot, every branch a select, so the loop vectorises (gathers of
-/// the two particles' state, contiguous slot data). Outputs go to out_*[k - base]; with
-/// IncomingCopies also to d.i*[inc_pos[k]] (the partner's contiguous incoming list).
+/// the two particles' state, contiguous slot data). Outputs go to out_*[k - base].
 /// Uniform: one species and one radius, so R, kn and cn are constants (no loads).
-template <bool Periodic, bool OneSpecies, bool Uniform, bool IncomingCopies>
+template <bool Periodic, bool OneSpecies, bool Uniform>
 [[gnu::always_inline]] inline int planar_pairs_body(const Data& d, std::int32_t k0,
                                                     std::int32_t k1, double* __restrict out_x,
                                                     double* __restrict out_y,
@@ -35,10 +34,6 @@ template <bool Periodic, bool OneSpecies, bool Uniform, bool IncomingCopies>
   double* __restrict hx = d.hx;
   double* __restrict hy = d.hy;
   double* __restrict hz = d.hz;
-  double* __restrict ifx = d.ifx;
-  double* __restrict ify = d.ify;
-  double* __restrict imz = d.imz;
-  const std::int32_t* __restrict inc_pos = d.inc_pos;
   const PairRatios* __restrict ratios = d.ratios;
   const PairRatios r0 = ratios[0];
   const int ns = d.ns;
@@ -79,10 +74,6 @@ template <bool Periodic, bool OneSpecies, bool Uniform, bool IncomingCopies>
     const double fy = active ? f.F_n * ny + f.F_t * nx : 0.0;
     const double lever = active ? f.F_t : 0.0;  // n x (F_t t) = F_t
     out_x[k - base] = fx, out_y[k - base] = fy, out_m[k - base] = lever;
-    if constexpr (IncomingCopies) {
-      const std::int32_t q = inc_pos[k];
-      ifx[q] = fx, ify[q] = fy, imz[q] = lever;
-    }
   }
   return bad;
 }
@@ -134,35 +125,24 @@ template <bool Periodic, bool OneSpecies>
   return bad;
 }
 
-// One clone set per combination, chosen once per sweep (evaluate_pairs).
-#define FLUIDBED_PLANAR_PAIRS(name, P, O, U, C)                                              \
+// One clone set per combination, chosen once per sweep (planar_pairs).
+#define FLUIDBED_PLANAR_PAIRS(name, P, O, U)                                                 \
   FLUIDBED_CLONES int name(const Data& d, std::int32_t a, std::int32_t b, double* ox,     \
                                 double* oy, double* om, std::int32_t base) {                 \
-    return planar_pairs_body<P, O, U, C>(d, a, b, ox, oy, om, base);                        \
+    return planar_pairs_body<P, O, U>(d, a, b, ox, oy, om, base);                           \
   }
-FLUIDBED_PLANAR_PAIRS(planar_ttt_copies, true, true, true, true)
-FLUIDBED_PLANAR_PAIRS(planar_ttf_copies, true, true, false, true)
-FLUIDBED_PLANAR_PAIRS(planar_tff_copies, true, false, false, true)
-FLUIDBED_PLANAR_PAIRS(planar_ftt_copies, false, true, true, true)
-FLUIDBED_PLANAR_PAIRS(planar_ftf_copies, false, true, false, true)
-FLUIDBED_PLANAR_PAIRS(planar_fff_copies, false, false, false, true)
-FLUIDBED_PLANAR_PAIRS(planar_ttt_block, true, true, true, false)
-FLUIDBED_PLANAR_PAIRS(planar_ttf_block, true, true, false, false)
-FLUIDBED_PLANAR_PAIRS(planar_tff_block, true, false, false, false)
-FLUIDBED_PLANAR_PAIRS(planar_ftt_block, false, true, true, false)
-FLUIDBED_PLANAR_PAIRS(planar_ftf_block, false, true, false, false)
-FLUIDBED_PLANAR_PAIRS(planar_fff_block, false, false, false, false)
+FLUIDBED_PLANAR_PAIRS(planar_ttt_block, true, true, true)
+FLUIDBED_PLANAR_PAIRS(planar_ttf_block, true, true, false)
+FLUIDBED_PLANAR_PAIRS(planar_tff_block, true, false, false)
+FLUIDBED_PLANAR_PAIRS(planar_ftt_block, false, true, true)
+FLUIDBED_PLANAR_PAIRS(planar_ftf_block, false, true, false)
+FLUIDBED_PLANAR_PAIRS(planar_fff_block, false, false, false)
 #undef FLUIDBED_PLANAR_PAIRS
 
 using PlanarPairs = int (*)(const Data&, std::int32_t, std::int32_t, double*, double*, double*,
                             std::int32_t);
-PlanarPairs planar_pairs(const Data& d, bool copies) {
+PlanarPairs planar_pairs(const Data& d) {
   const bool u = d.uniform && d.one_species;
-  if (copies) {
-    if (d.periodic)
-      return u ? planar_ttt_copies : d.one_species ? planar_ttf_copies : planar_tff_copies;
-    return u ? planar_ftt_copies : d.one_species ? planar_ftf_copies : planar_fff_copies;
-  }
   if (d.periodic) return u ? planar_ttt_block : d.one_species ? planar_ttf_block : planar_tff_block;
   return u ? planar_ftt_block : d.one_species ? planar_ftf_block : planar_fff_block;
 }
@@ -216,7 +196,16 @@ template <bool Planar>
   }
 }
 
-template <bool Planar, bool Uniform, bool Scatter>
+/// Where finish_body finds a particle's pair sums. scatter (planar): its own row's slots in the
+/// block buffer, its incoming sums accumulated in afx, afy, amz by the rows before it (their
+/// partners' adds done here; with Halo, a halo partner's go to its incoming copies instead, and
+/// a halo particle leaves its own sums in afx, afy, amz and is not finished). own (planar, a
+/// threaded sweep's halo after the barrier): those own sums, and its incoming copies. slots
+/// (3D, threads): both from the slot outputs. Each adds the same terms in the same order: the
+/// same bits.
+enum class Sums { scatter, own, slots };
+
+template <bool Planar, bool Uniform, Sums Mode, bool Halo = false>
 void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const double* bx,
                  const double* by, const double* bm, std::int32_t base) {
   // every array in a restrict local: the stores below cannot alias the pointers in d
@@ -258,6 +247,12 @@ void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const 
   const double* __restrict in_mx = d.imx;
   const double* __restrict in_my = d.imy;
   const double* __restrict in_mz = d.imz;
+  // Halo: the incoming copies of the halo's slots (written here, read by Sums::own)
+  const std::uint8_t* __restrict halo = d.halo;
+  const std::int32_t* __restrict inc_pos = d.inc_pos;
+  double* copy_fx = d.ifx;
+  double* copy_fy = d.ify;
+  double* copy_mz = d.imz;
   std::uint8_t* __restrict wall_flag = d.wall_flag;
   const bool wall_box = d.wall_box, kick = d.kick;
   const double half = d.half, grav = d.g, vmax2 = d.vmax2;
@@ -274,16 +269,31 @@ void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const 
     // slot order
     double ofx = 0.0, ofy = 0.0, ofz = 0.0, olx = 0.0, oly = 0.0, olz = 0.0;
     double ifx = 0.0, ify = 0.0, ifz = 0.0, ilx = 0.0, ily = 0.0, ilz = 0.0;
-    if constexpr (Scatter) {
+    if constexpr (Mode == Sums::scatter) {
       static_assert(Planar, "the scatter path is planar");
       for (std::int32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
         const double gx = buf_x[k - base], gy = buf_y[k - base], gm = buf_m[k - base];
         ofx += gx, ofy += gy, olz += gm;
         const std::int32_t j = jj[k];
-        afx[j] -= gx, afy[j] -= gy, amz[j] += gm;
+        if (Halo && halo[j]) {  // summed by j's thread after the barrier, in slot order
+          const std::int32_t q = inc_pos[k];
+          copy_fx[q] = gx, copy_fy[q] = gy, copy_mz[q] = gm;
+        } else {
+          afx[j] -= gx, afy[j] -= gy, amz[j] += gm;
+        }
+      }
+      if (Halo && halo[i]) {  // finished after the barrier (Sums::own), from these own sums
+        afx[i] = ofx, afy[i] = ofy, amz[i] = olz;
+        continue;
       }
       ifx = afx[i], ify = afy[i], ilz = amz[i];
       afx[i] = 0.0, afy[i] = 0.0, amz[i] = 0.0;
+    } else if constexpr (Mode == Sums::own) {
+      static_assert(Planar, "the own-sums path is planar");
+      ofx = afx[i], ofy = afy[i], olz = amz[i];
+      afx[i] = 0.0, afy[i] = 0.0, amz[i] = 0.0;  // zero between sweeps, as the scatter path's
+      for (std::int32_t q = inc_start[i]; q < inc_start[i + 1]; ++q)
+        ifx -= in_fx[q], ify -= in_fy[q], ilz += in_mz[q];
     } else {
       for (std::int32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
         ofx += sfx[k], ofy += sfy[k], olz += smz[k];
@@ -353,7 +363,6 @@ void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const 
 
 int evaluate_pairs(const Data& d, std::int32_t k0, std::int32_t k1) {
   if (k1 <= k0) return no_index;
-  if (d.planar) return planar_pairs(d, true)(d, k0, k1, d.sfx, d.sfy, d.smz, 0);
   if (d.periodic)
     return d.one_species ? full3d_pairs_body<true, true>(d, k0, k1)
                          : full3d_pairs_body<true, false>(d, k0, k1);
@@ -362,16 +371,18 @@ int evaluate_pairs(const Data& d, std::int32_t k0, std::int32_t k1) {
 }
 
 void finish_particles(const Data& d, std::int64_t b, std::int64_t e, Bad& bad) {
+  if (e <= b) return;
   const bool u = d.uniform && d.one_species;
   if (d.planar)
-    u ? finish_body<true, true, false>(d, b, e, bad, nullptr, nullptr, nullptr, 0)
-      : finish_body<true, false, false>(d, b, e, bad, nullptr, nullptr, nullptr, 0);
+    u ? finish_body<true, true, Sums::own>(d, b, e, bad, nullptr, nullptr, nullptr, 0)
+      : finish_body<true, false, Sums::own>(d, b, e, bad, nullptr, nullptr, nullptr, 0);
   else
-    u ? finish_body<false, true, false>(d, b, e, bad, nullptr, nullptr, nullptr, 0)
-      : finish_body<false, false, false>(d, b, e, bad, nullptr, nullptr, nullptr, 0);
+    u ? finish_body<false, true, Sums::slots>(d, b, e, bad, nullptr, nullptr, nullptr, 0)
+      : finish_body<false, false, Sums::slots>(d, b, e, bad, nullptr, nullptr, nullptr, 0);
 }
 
-void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double* buffer) {
+void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double* buffer,
+                 bool with_halo) {
   const std::int32_t k0 = d.row_start[b], k1 = d.row_start[e];
   if (!d.planar) {
     bad.pair = std::min(bad.pair, evaluate_pairs(d, k0, k1));
@@ -380,11 +391,14 @@ void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double
   }
   const std::int32_t m = k1 - k0;
   double *bx = buffer, *by = buffer + m, *bm = buffer + 2 * m;
-  if (k1 > k0) bad.pair = std::min(bad.pair, planar_pairs(d, false)(d, k0, k1, bx, by, bm, k0));
-  if (d.uniform && d.one_species)
-    finish_body<true, true, true>(d, b, e, bad, bx, by, bm, k0);
+  if (k1 > k0) bad.pair = std::min(bad.pair, planar_pairs(d)(d, k0, k1, bx, by, bm, k0));
+  const bool u = d.uniform && d.one_species;
+  if (with_halo)
+    u ? finish_body<true, true, Sums::scatter, true>(d, b, e, bad, bx, by, bm, k0)
+      : finish_body<true, false, Sums::scatter, true>(d, b, e, bad, bx, by, bm, k0);
   else
-    finish_body<true, false, true>(d, b, e, bad, bx, by, bm, k0);
+    u ? finish_body<true, true, Sums::scatter>(d, b, e, bad, bx, by, bm, k0)
+      : finish_body<true, false, Sums::scatter>(d, b, e, bad, bx, by, bm, k0);
 }
 
 const char* pair_kernel_isa() {

@@ -6,8 +6,10 @@
 //   scatter + finish   (finish_particles): per particle, its own row's slots and its incoming
 //                      slots summed in slot order, gravity, external force, the walls (the same
 //                      law), the half kick and the checks.
-// On several threads each thread evaluates the slots of its particles' rows, waits at a barrier
-// and finishes its particles. Every slot is evaluated alone and every particle sums in a fixed
+// On several threads each thread sweeps its range of particles. Planar: in blocks, as on one
+// thread, but the halo (particles with a pair in a row of another thread's range) is summed
+// from incoming copies and finished after a barrier. 3D: each thread evaluates the slots of its
+// rows, waits at a barrier and finishes its particles. Every slot is evaluated alone and every particle sums in a fixed
 // order, so the result is bitwise the same for any thread count; the pair loop is compiled with
 // -ffp-contract=off, so each instruction-set clone gives the same bits as the portable one.
 #include "fluidbed/solver/dem/contact_geometry.hpp"
@@ -33,7 +35,10 @@ struct Data {
   double *hx, *hy, *hz;
   double *sfx, *sfy, *sfz, *smx, *smy, *smz;  // slot outputs: force on i, lever n x F_t
   double *ifx, *ify, *ifz, *imx, *imy, *imz;  // the same at inc_pos (read by the partner)
-  double *afx, *afy, *amz;  // per particle: incoming sums of the one-thread sweep (zero between)
+  double *afx, *afy, *amz;  // per particle: incoming sums of the sweep (zero between)
+  // several threads, planar: per particle, 1 where a pair of it lies in a row of another
+  // thread's range (its sums wait for the barrier); null on one thread
+  const std::uint8_t* halo;
   // one species and one radius: the particle's constants and the pairs' kn, cn
   bool uniform;
   double R0, m0, inv_m0, inv_I0, kn0, cn0;
@@ -60,17 +65,24 @@ struct Bad {
   int particle = no_index;  ///< smallest particle with a bad wall overlap, speed or NaN
 };
 
-/// Stages gather + evaluate on slots [k0, k1). Returns the smallest slot whose overlap is beyond
-/// the limit (or at zero distance), or no_index.
+/// 3D, on several threads: stages gather + evaluate on slots [k0, k1) into the slot outputs
+/// and their incoming copies. Returns the smallest slot whose overlap is beyond the limit (or at
+/// zero distance), or no_index.
 int evaluate_pairs(const Data& d, std::int32_t k0, std::int32_t k1);
 
-/// Stages scatter + finish on particles [b, e): needs every slot of rows < e and of the
-/// incoming slots of these particles evaluated.
+/// Stages scatter + finish on particles [b, e), after the barrier: 3D, every slot evaluated
+/// (evaluate_pairs); planar, halo particles whose own sums sweep_block left in afx, afy, amz and
+/// whose incoming slots it copied to inc_pos.
 void finish_particles(const Data& d, std::int64_t b, std::int64_t e, Bad& bad);
 
-/// One thread, particles [b, e) (rows in order, all rows < b already swept): the pair stage of
-/// their rows into `buffer` (3 x their slot count doubles, in L1), then scatter + finish.
-void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double* buffer);
+/// Particles [b, e) of one thread's range (rows in order, the range's rows < b already swept):
+/// the pair stage of their rows into `buffer` (3 x their slot count doubles, in L1), then
+/// scatter + finish. with_halo (several threads, planar; d.halo set): a halo particle's
+/// incoming slots go to their copies at inc_pos and the particle is left for finish_particles
+/// after the barrier, with its own row's sums in afx, afy, amz. Without it, the block's slots
+/// must touch no halo particle.
+void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double* buffer,
+                 bool with_halo = false);
 
 /// The instruction set the pair stage runs with on this machine ("avx512f", "avx2", "default").
 const char* pair_kernel_isa();

@@ -156,6 +156,7 @@ void DemSystem::build_neighbors() {
 }
 
 void DemSystem::derive_pair_data() {
+  halo_threads_ = 0;  // the threaded sweep's halo belongs to the list (find_halo)
   const std::size_t n = p_.size();
   PairList& nl = nl_;
   if (nl.row_start.size() != n + 1) return;

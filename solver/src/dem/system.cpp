@@ -307,18 +307,46 @@ void DemSystem::forces_and_kick(bool first_evaluation) {
       sweep::sweep_block(d, b, e, bad, block_buffer_.data());
     }
   } else {
+    if (thread_buffers_.size() < static_cast<std::size_t>(threads))
+      thread_buffers_.resize(static_cast<std::size_t>(threads));
+    if (d.planar) {
+      find_halo(threads);
+      d.halo = halo_.data();
+    }
 #pragma omp parallel num_threads(threads)
     {
       sweep::Bad mine;
-      std::int64_t b = 0, e = n;
+      std::int64_t t = 0, nt = 1;
 #ifdef _OPENMP
-      const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-      b = n * t / nt;
-      e = n * (t + 1) / nt;
+      t = omp_get_thread_num();
+      nt = omp_get_num_threads();
 #endif
-      mine.pair = sweep::evaluate_pairs(d, slot_of(b), slot_of(e));
+      if (d.planar) {
+        // Ranges of about equal work (thread_begin_), in blocks as on one thread, each halo after
+        // the barrier. A thread takes every nt-th range where the runtime gave fewer threads.
+        std::vector<double>& buffer = thread_buffers_[static_cast<std::size_t>(t)];
+        for (std::int64_t r = t; r < threads; r += nt) {
+          const std::int64_t b = thread_begin_[static_cast<std::size_t>(r)];
+          const std::int64_t e = thread_begin_[static_cast<std::size_t>(r) + 1];
+          const std::int64_t quiet_b = halo_quiet_[2 * static_cast<std::size_t>(r)];
+          const std::int64_t quiet_e = halo_quiet_[2 * static_cast<std::size_t>(r) + 1];
+          for (std::int64_t bb = b; bb < e; bb += sweep_block) {
+            const std::int64_t ee = std::min(e, bb + sweep_block);
+            const auto slots = static_cast<std::size_t>(slot_of(ee) - slot_of(bb));
+            if (buffer.size() < 3 * slots) buffer.resize(3 * slots);
+            sweep::sweep_block(d, bb, ee, mine, buffer.data(), bb < quiet_b || ee > quiet_e);
+          }
+        }
 #pragma omp barrier
-      sweep::finish_particles(d, b, e, mine);
+        for (std::int64_t r = t; r < threads; r += nt)
+          for (const auto& [hb, he] : halo_of_thread_[static_cast<std::size_t>(r)])
+            sweep::finish_particles(d, hb, he, mine);
+      } else {
+        const std::int64_t b = n * t / nt, e = n * (t + 1) / nt;
+        mine.pair = sweep::evaluate_pairs(d, slot_of(b), slot_of(e));
+#pragma omp barrier
+        sweep::finish_particles(d, b, e, mine);
+      }
 #pragma omp critical(fluidbed_dem_sweep_bad)
       {
         bad.pair = std::min(bad.pair, mine.pair);
@@ -356,6 +384,61 @@ void DemSystem::forces_and_kick(bool first_evaluation) {
     }
     report_instability(i, "wall overlap/R", worst, config_.max_overlap_ratio);
   }
+}
+
+// The threaded planar sweep's ranges and halo for `threads` ranges. Range r starts at the first
+// particle i with i + row_start[i] >= r (n + pairs) / threads: about equal work (a particle's
+// finish and its row's slots cost about the same). Particle i is in its range's halo (kept as
+// runs) where its first incoming slot (the lowest row) lies before the range. Kept while the
+// pair list and the thread count are the same (derive_pair_data resets it).
+void DemSystem::find_halo(int threads) {
+  const std::size_t n = p_.size();
+  if (halo_threads_ == threads && halo_.size() == n) return;
+  const PairList& nl = nl_;
+  const auto nn = static_cast<std::int64_t>(n);
+  const std::int64_t work = nn + static_cast<std::int64_t>(nl.pairs());
+  thread_begin_.assign(static_cast<std::size_t>(threads) + 1, nn);
+  for (std::int64_t r = 0; r < threads; ++r) {
+    const std::int64_t target = work * r / threads;
+    std::int64_t lo = 0, hi = nn;  // the first i in [0, n] with i + row_start[i] >= target
+    while (lo < hi) {
+      const std::int64_t mid = lo + (hi - lo) / 2;
+      if (mid + nl.row_start[static_cast<std::size_t>(mid)] >= target) hi = mid;
+      else lo = mid + 1;
+    }
+    thread_begin_[static_cast<std::size_t>(r)] = lo;
+  }
+  halo_.assign(n, 0);
+  halo_of_thread_.assign(static_cast<std::size_t>(threads), {});
+  halo_quiet_.assign(2 * static_cast<std::size_t>(threads), 0);
+  for (std::int64_t r = 0; r < threads; ++r) {
+    const std::int64_t b = thread_begin_[static_cast<std::size_t>(r)];
+    const std::int64_t e = thread_begin_[static_cast<std::size_t>(r) + 1];
+    for (std::int64_t i = b; i < e; ++i) {
+      const std::int32_t q0 = nl.inc_start[static_cast<std::size_t>(i)];
+      if (q0 < nl.inc_start[static_cast<std::size_t>(i) + 1] &&
+          nl.owner[static_cast<std::size_t>(nl.inc[static_cast<std::size_t>(q0)])] < b) {
+        halo_[static_cast<std::size_t>(i)] = 1;
+        auto& runs = halo_of_thread_[static_cast<std::size_t>(r)];
+        const auto ii = static_cast<std::int32_t>(i);
+        if (!runs.empty() && runs.back().second == ii)
+          ++runs.back().second;
+        else
+          runs.push_back({ii, ii + 1});
+      }
+    }
+    // The quiet rows [after the range's last halo particle, before the first row with a
+    // partner beyond the range): their slots touch no halo particle, so their blocks skip the
+    // halo's test per slot.
+    const auto& runs = halo_of_thread_[static_cast<std::size_t>(r)];
+    std::int64_t quiet_e = e;
+    for (auto k = static_cast<std::size_t>(nl.row_start[static_cast<std::size_t>(b)]);
+         k < static_cast<std::size_t>(nl.row_start[static_cast<std::size_t>(e)]); ++k)
+      if (nl.j[k] >= e) quiet_e = std::min<std::int64_t>(quiet_e, nl.owner[k]);
+    halo_quiet_[2 * static_cast<std::size_t>(r)] = runs.empty() ? b : runs.back().second;
+    halo_quiet_[2 * static_cast<std::size_t>(r) + 1] = quiet_e;
+  }
+  halo_threads_ = threads;
 }
 
 void DemSystem::report_instability(std::size_t i, const char* quantity, double value,

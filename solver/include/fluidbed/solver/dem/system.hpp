@@ -33,6 +33,7 @@
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fluidbed::dem {
@@ -151,6 +152,16 @@ class DemSystem {
   /// one-thread force sweep: incoming sums per particle (zero between steps) and the slot
   /// outputs of one block of particles
   std::vector<double> in_fx_, in_fy_, in_mz_, block_buffer_;
+  /// several threads: each thread's block buffer; planar (find_halo, for halo_threads_
+  /// threads, 0: to be found): the ranges' first particles (and n), the halo per particle and
+  /// per range
+  std::vector<std::vector<double>> thread_buffers_;
+  std::vector<std::int64_t> thread_begin_;
+  std::vector<std::int64_t> halo_quiet_;  ///< per range: its quiet rows [b, e) (find_halo)
+  std::vector<std::uint8_t> halo_;
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> halo_of_thread_;  // [b, e)
+  int halo_threads_ = 0;
+  void find_halo(int threads);
   /// per particle: touched a wall at the last evaluation (derived from the wall history)
   std::vector<std::uint8_t> wall_flag_;
   std::vector<double> whx_, why_, whz_;  ///< wall tangential history, [i * n_walls + w]
