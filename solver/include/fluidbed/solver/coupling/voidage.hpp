@@ -9,11 +9,11 @@
 // Methods (VoidageMethod):
 //  - exact: w_ic = |sphere_i cut by cell c| / V_p, by inclusion-exclusion over quadrant volumes
 //    Q(a, b) = |sphere and x > a and y > b|. A face cutting in one direction only gives a closed
-//    form: the spherical segment pi h^2 (3R - h)/3. A corner cut needs one integral,
-//    integral A(x) dx, where A(x) = rho^2 [pi/2 - asin(t) - t sqrt(1 - t^2)], t = b/rho, is the
-//    area of the slice disc of radius rho(x) = sqrt(R^2 - x^2) above b. It is taken by 12-point
-//    Gauss-Legendre after a smoothing substitution at the kinks x = +-sqrt(R^2 - b^2)
-//    (error ~1e-8). The weights sum to 1 to round-off, so the solid volume is exact. With
+//    form: the spherical segment pi h^2 (3R - h)/3. A corner cut is the integral over x of
+//    A(x) = rho^2 [pi/2 - asin(t) - t sqrt(1 - t^2)], t = b/rho, the area of the slice disc of
+//    radius rho(x) = sqrt(R^2 - x^2) above b, also in closed form (by parts: three arctangents,
+//    sphere_quadrant_volume in voidage.cpp; exact to round-off). The weights sum to 1 to
+//    round-off, so the solid volume is exact. With
 //    nx = 1 (a 1D column) only segments occur. The result is a continuous
 //    function of the particle position, so d(eps)/dt has no jumps when a particle crosses a
 //    face. The paper's cells are only 2.5 to 4 diameters wide, where centroid binning is noisy.
