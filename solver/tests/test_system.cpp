@@ -183,6 +183,58 @@ TEST_CASE("bitwise thread independence holds on periodic and mixed beds", "[dete
   }
 }
 
+TEST_CASE("the threaded planar sweep keeps the bits over many blocks and fewer threads",
+          "[determinism]") {
+  // 1200 particles in a box 40 diameters wide: 600 or 400 per range at 2 or 3 threads, so
+  // each range sweeps several blocks of 128 particles: those at its start hold its halo (about
+  // one row of particles), those at its end have partners beyond it, and those between are the
+  // quiet blocks that skip the halo test. Last, 3 ranges on 1 thread: the sweep called inside an
+  // active parallel region, where the runtime gives the nested region one thread.
+  DemConfig c = small_box(Mode::planar);
+  c.box_width = 0.008;
+  c.parallel_min_particles = 0;
+  DemSystem packed(c);
+  PackingOptions o;
+  o.n_particles = 1200;
+  o.radius = 1e-4;
+  o.seed = 5;
+  fluidbed::parallel::set_max_threads(1);
+  pack_bed(packed, o);  // settled: every particle in contact
+  auto run = [&packed](int threads, bool nested) {
+    fluidbed::parallel::set_max_threads(threads);
+    DemSystem s = packed;
+    if (!nested) {
+      s.run(1500);
+    } else {
+      const int levels = omp_get_max_active_levels();
+      omp_set_max_active_levels(1);
+      int inner_threads = 0;
+#pragma omp parallel num_threads(2)
+      {
+#pragma omp single
+        {
+#pragma omp parallel num_threads(threads)
+          inner_threads = omp_get_num_threads();
+          s.run(1500);
+        }
+      }
+      omp_set_max_active_levels(levels);
+      CHECK(inner_threads == 1);  // the case ran with fewer threads than ranges
+    }
+    INFO("pair contacts at the end: " << s.contact_stats().pair_contacts);
+    CHECK(s.contact_stats().pair_contacts > 1500);  // a settled bed: the halo has pairs
+    return s.particles();
+  };
+  const Particles a = run(1, false);
+  for (int threads : {2, 3}) {
+    INFO("threads " << threads);
+    check_same_state(a, run(threads, false));
+  }
+  INFO("3 ranges on one thread");
+  check_same_state(a, run(3, true));
+  fluidbed::parallel::set_max_threads(0);
+}
+
 TEST_CASE("planar mode keeps z = 0, v_z = 0 and only w_z", "[planar]") {
   DemSystem s = small_bed(Mode::planar, 150);
   s.run(3000);

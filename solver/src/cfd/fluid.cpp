@@ -610,7 +610,7 @@ void FluidSolver::solve_pressure(FluidStepReport& rep) {
 }
 
 // Conjugate gradients on the current matrix, preconditioned by the factor (on the row-block path
-// its float copy) of a matrix of at most lagged_max_age steps before (the voidage and drag
+// its float copy) of a matrix fewer than lagged_max_age steps before (the voidage and drag
 // move little per step, so M^-1 A is close to I), warm-started from the previous pressure. False where it has not
 // reached tol within lagged_max_iterations: the caller then factorises the current matrix.
 bool FluidSolver::solve_lagged(double tol) {

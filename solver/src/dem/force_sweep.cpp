@@ -2,6 +2,7 @@
 #include "force_sweep.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 // The pair stage runs in instruction-set clones (target_clones.hpp).
@@ -247,7 +248,8 @@ void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const 
   const double* __restrict in_mx = d.imx;
   const double* __restrict in_my = d.imy;
   const double* __restrict in_mz = d.imz;
-  // Halo: the incoming copies of the halo's slots (written here, read by Sums::own)
+  // Halo: the incoming copies of the halo's slots, written here and read by Sums::own (another
+  // instantiation). Not restrict: they alias in_fx, ..., which this one does not access.
   const std::uint8_t* __restrict halo = d.halo;
   const std::int32_t* __restrict inc_pos = d.inc_pos;
   double* copy_fx = d.ifx;
@@ -362,6 +364,7 @@ void finish_body(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, const 
 }  // namespace
 
 int evaluate_pairs(const Data& d, std::int32_t k0, std::int32_t k1) {
+  assert(!d.planar);  // planar pairs: sweep_block
   if (k1 <= k0) return no_index;
   if (d.periodic)
     return d.one_species ? full3d_pairs_body<true, true>(d, k0, k1)

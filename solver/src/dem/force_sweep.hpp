@@ -7,7 +7,7 @@
 //                      slots summed in slot order, gravity, external force, the walls (the same
 //                      law), the half kick and the checks.
 // On several threads each thread sweeps its range of particles. Planar: in blocks, as on one
-// thread, but the halo (particles with a pair in a row of another thread's range) is summed
+// thread, but the halo (particles with a pair in a row of an earlier range) is summed
 // from incoming copies and finished after a barrier. 3D: each thread evaluates the slots of its
 // rows, waits at a barrier and finishes its particles. Every slot is evaluated alone and every particle sums in a fixed
 // order, so the result is bitwise the same for any thread count; the pair loop is compiled with
@@ -79,8 +79,8 @@ void finish_particles(const Data& d, std::int64_t b, std::int64_t e, Bad& bad);
 /// the pair stage of their rows into `buffer` (3 x their slot count doubles, in L1), then
 /// scatter + finish. with_halo (several threads, planar; d.halo set): a halo particle's
 /// incoming slots go to their copies at inc_pos and the particle is left for finish_particles
-/// after the barrier, with its own row's sums in afx, afy, amz. Without it, the block's slots
-/// must touch no halo particle.
+/// after the barrier, with its own row's sums in afx, afy, amz. Without it, neither the block's
+/// particles nor its slots' partners may be halo particles.
 void sweep_block(const Data& d, std::int64_t b, std::int64_t e, Bad& bad, double* buffer,
                  bool with_halo = false);
 

@@ -107,7 +107,8 @@ void DemSystem::build_neighbors() {
   fresh.j.resize(np);
   fresh.shift_x.resize(np);
   fresh.hx.assign(np, 0.0), fresh.hy.assign(np, 0.0), fresh.hz.assign(np, 0.0);
-  // slot outputs of the force sweep (force_sweep.hpp); planar uses fx, fy, mz only
+  // slot outputs of the force sweep (force_sweep.hpp): 3D only; planar keeps fx, fy, mz
+  // allocated (zeros, written to checkpoints) but unused
   fresh.fx.assign(np, 0.0), fresh.fy.assign(np, 0.0), fresh.mz.assign(np, 0.0);
   if (config_.mode == Mode::full3d) {
     fresh.fz.assign(np, 0.0), fresh.mx.assign(np, 0.0), fresh.my.assign(np, 0.0);

@@ -24,8 +24,9 @@ constexpr double sphere_inertia_factor = 0.4;
 /// Hertz elastic energy U = (8/15) E* sqrt(R*) delta^(5/2) (integral of Eq. (4.23)).
 constexpr double hertz_energy_prefactor = 8.0 / 15.0;
 
-/// Particles per block of the one-thread force sweep: its slot outputs (~2.7 slots per
-/// particle in a settled planar bed, 12 doubles each) stay within the 48 KiB L1 data cache.
+/// Particles per block of the force sweep (on each thread): its slot outputs (~2.7 slots per
+/// particle in a settled planar bed, 3 doubles each in the block buffer, besides the slot's
+/// spring and the pair's state) stay within the 48 KiB L1 data cache.
 constexpr std::int64_t sweep_block = 128;
 
 double sphere_mass(double radius, double density) {

@@ -829,7 +829,7 @@ const std::vector<SampleColumn>& columns_table() {
        [](const Sample& s) { return s.drag_on_particles_y; }},
       {"max_Re", "-", "largest particle Reynolds number, last fluid step",
        [](const Sample& s) { return s.max_Re; }},
-      {"cg_iterations", "-", "pressure-solver iterations of the last fluid step (0: a direct solve, or a step where lagged-cholesky refactorised)",
+      {"cg_iterations", "-", "pressure-solver iterations of the last fluid step (0: a direct solve, a step where lagged-cholesky refactorised, or a lagged solve whose warm start met the tolerance)",
        [](const Sample& s) { return double(s.cg_iterations); }},
       {"cg_residual", "-", "relative residual of the last pressure solve",
        [](const Sample& s) { return s.cg_residual; }},

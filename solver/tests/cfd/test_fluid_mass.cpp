@@ -177,13 +177,15 @@ TEST_CASE("the lagged factor solves the pressure equation the direct solver solv
     REQUIRE(r2.iterations == 0);
     REQUIRE(r1.mass_balance_relative < mass_tolerance);
     // The solver renews where the rule says so (a solve beyond lagged_max_iterations would
-    // renew too: none here, most <= 20 below).
-    REQUIRE((r1.iterations == 0) == renew);
+    // renew too: none here, most <= 20 below). A renewed factor is one step old; 0 iterations
+    // alone would not tell (a warm start already at the tolerance needs none).
+    const bool factorised = lagged.state().factor_age == 1;
+    REQUIRE(factorised == renew);
     if (renew) age = since = 0;
     ++age;
     since += r1.iterations;
     last_iterations = r1.iterations;
-    (r1.iterations == 0 ? refactorised : iterated) += 1;
+    (factorised ? refactorised : iterated) += 1;
     most = std::max(most, r1.iterations);
     const double drop = direct.pressure_drop();
     for (int c = 0; c < g.cells(); ++c)
@@ -199,7 +201,8 @@ TEST_CASE("the lagged factor solves the pressure equation the direct solver solv
 }
 
 TEST_CASE("a restored lagged-factor solver continues bitwise", "[cfd][mass]") {
-  // Checkpoints carry the lagged factor's matrix values and age (FluidSolver::State): a solver
+  // Checkpoints carry the lagged factor's matrix values, its age, the last solve's iterations
+  // and their sum since the factor (FluidSolver::State): a solver
   // restored at step 23 (mid-schedule) must give the same bits as the one that ran through.
   const FluidGrid g{16, 48, 0.032, 0.096, 0.002, false};
   FluidSolver through(g, {rho, mu}, SideWall::no_slip, PressureSolverKind::lagged_cholesky);

@@ -20,13 +20,15 @@ struct PairList {
   /// signed length of xi along the tangent t = (-n_y, n_x) of the step that stored it
   /// (xi = s t), so the rotation of the spring needs no square root.
   std::vector<double> hx, hy, hz;
-  // per-pair outputs of the last force sweep: force on i, and n x F_t (torque lever)
+  // per-pair outputs of the last force sweep, 3D on several threads only: force on i, and
+  // n x F_t (torque lever). The planar sweep keeps a block's outputs in a buffer; the arrays
+  // stay allocated (zeros) and in the checkpoint.
   std::vector<double> fx, fy, fz;
   std::vector<double> mx, my, mz;
   // incoming: inc[inc_start[p] .. inc_start[p+1]) = the slots whose partner j is p, ascending;
-  // inc_pos[k] = the position of slot k in inc (derived). The force sweep writes each slot's
+  // inc_pos[k] = the position of slot k in inc (derived). The threaded sweep writes a slot's
   // outputs a second time at inc_pos (ifx, ify, ifz, imx, imy, imz), so that a particle reads
-  // its incoming pairs contiguously.
+  // its incoming pairs contiguously: every slot in 3D, the halo's slots in planar mode.
   std::vector<std::int32_t> inc_start, inc, inc_pos;
   std::vector<double> ifx, ify, ifz, imx, imy, imz;
   // contact constants of the slot's pair (derived from radii, masses and species, rebuilt

@@ -135,6 +135,8 @@ class DemSystem {
   void build_contact_params();
   /// Incoming lists and per-slot contact constants of nl_ (after a build or a load).
   void derive_pair_data();
+  /// the threaded planar sweep's ranges and halo for `threads` ranges (kept until they change)
+  void find_halo(int threads);
   void check_time_step();
   [[noreturn]] void report_instability(std::size_t i, const char* quantity, double value,
                                        double limit) const;
@@ -149,8 +151,8 @@ class DemSystem {
   std::vector<PairRatios> pp_ratios_;
   std::vector<WallPlane> wall_planes_;
   PairList nl_;
-  /// one-thread force sweep: incoming sums per particle (zero between steps) and the slot
-  /// outputs of one block of particles
+  /// force sweep: incoming sums per particle (zero between steps; a threaded planar sweep's
+  /// halo keeps its own sums there until the barrier) and the one-thread sweep's block buffer
   std::vector<double> in_fx_, in_fy_, in_mz_, block_buffer_;
   /// several threads: each thread's block buffer; planar (find_halo, for halo_threads_
   /// threads, 0: to be found): the ranges' first particles (and n), the halo per particle and
@@ -161,7 +163,6 @@ class DemSystem {
   std::vector<std::uint8_t> halo_;
   std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> halo_of_thread_;  // [b, e)
   int halo_threads_ = 0;
-  void find_halo(int threads);
   /// per particle: touched a wall at the last evaluation (derived from the wall history)
   std::vector<std::uint8_t> wall_flag_;
   std::vector<double> whx_, why_, whz_;  ///< wall tangential history, [i * n_walls + w]
