@@ -530,6 +530,15 @@ std::vector<CaseSpec> quick_cases() {
     c.duration = 8.5;
     c.steady_slope_fraction = 0.6;
     c.score_from_packed = false;  // the 1D glass-column scores the rise from packed
+    if (u2 < 1.2e-3)
+      // Seeds 1-3 of 6f4197f's solver (the lagged factor's renewal rule; 36b840d and 96c5095
+      // change no bit): verification/gold/quick-seeds.json.
+      c.expected = {scatter_by_realisations(
+          "surface-speed-from-steady", "difelice", {-0.29272647e-3, -0.28270232e-3, -0.29686538e-3},
+          "seeds 1-3 of 6f4197f's solver", " (verification/gold/quick-seeds.json)",
+          "The fall after the step to 0.9 mm/s reads 2.4, 5.8 and 1.0 % slow of Eq. (7) at "
+          "seeds 1-3 (72b0b44's seed 2: 7 %): 1200 particles in 6 columns, whose surface "
+          "speed over the fitted 60 % of the change moves with how the bed settles.")};
     c.doc = "2D walled water-glass bed: Eq. (7) for the step 1.2 -> " + str(u2 * 1e3) +
             " mm/s from steady (Fig. 2)";
     v.push_back(c);
@@ -2152,12 +2161,18 @@ std::vector<Expectation> fit_expectations(const std::string& group) {
             bounded_failure("fit-r2-paper-method", "difelice", 0.89, 0.95,
                             paper_plug_graded_cause())};
   if (group != "rain-down") return {};
-  return {scatter_limited("u_D-intercept-paper-method", {0.0375387, 0.0354116, 0.0321668},
-                          "The extrapolation to u_mf of four rain-down speeds (2250 particles "
-                          "each) amplifies their seed scatter of 5-15 %; the tracked method's "
-                          "intercept is the bounded one."),
+  // Seeds 1-3 of 54300b2's solver, then of 6f4197f's (quick-seeds.json): 0.0339, 0.0287 and
+  // 0.0334, the second below the first three's range.
+  return {scatter_by_realisations("u_D-intercept-paper-method", "difelice",
+                                  {0.0375387, 0.0354116, 0.0321668, 0.0338532, 0.02866194,
+                                   0.033391406},
+                                  "seeds 1-3 of 54300b2's and of 6f4197f's solvers",
+                                  " (verification/gold/quick-seeds.json)",
+                                  "The extrapolation to u_mf of four rain-down speeds (2250 "
+                                  "particles each) amplifies their seed scatter of 5-15 %; the "
+                                  "tracked method's intercept is the bounded one."),
           // Seeds 1-3 of 72b0b44's solver (the row-block pressure factor): 0.925, 0.978, 0.980;
-          // earlier solvers' realisations read 0.974-0.999 (quick-seeds.json, the gold).
+          // 6f4197f's read 0.982, 0.975, 0.984 (quick-seeds.json); earlier solvers' 0.974-0.999.
           scatter_by_realisations("fit-r2-paper-method", "difelice",
                                   {0.92461688, 0.97812700, 0.97989568},
                                   "seeds 1-3 of 72b0b44's solver",
