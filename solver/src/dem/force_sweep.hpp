@@ -7,11 +7,12 @@
 //                      slots summed in slot order, gravity, external force, the walls (the same
 //                      law), the half kick and the checks.
 // On several threads each thread sweeps its range of particles. Planar: in blocks, as on one
-// thread, but the halo (particles with a pair in a row of an earlier range) is summed
-// from incoming copies and finished after a barrier. 3D: each thread evaluates the slots of its
-// rows, waits at a barrier and finishes its particles. Every slot is evaluated alone and every particle sums in a fixed
-// order, so the result is bitwise the same for any thread count; the pair loop is compiled with
-// -ffp-contract=off, so each instruction-set clone gives the same bits as the portable one.
+// thread, but the halo (particles with a pair in a row of an earlier range) is summed from
+// incoming copies and finished after a barrier. 3D: each thread evaluates the slots of its
+// rows, waits at a barrier and finishes its particles. Every slot is evaluated alone and every
+// particle sums in a fixed order, so the result is bitwise the same for any thread count; the
+// pair loop is compiled with -ffp-contract=off, so each instruction-set clone gives the same
+// bits as the portable one.
 #include "fluidbed/solver/dem/contact_geometry.hpp"
 #include "fluidbed/solver/dem/contact_model.hpp"
 #include "fluidbed/solver/dem/walls.hpp"
@@ -36,8 +37,8 @@ struct Data {
   double *sfx, *sfy, *sfz, *smx, *smy, *smz;  // slot outputs: force on i, lever n x F_t
   double *ifx, *ify, *ifz, *imx, *imy, *imz;  // the same at inc_pos (read by the partner)
   double *afx, *afy, *amz;  // per particle: incoming sums of the sweep (zero between)
-  // several threads, planar: per particle, 1 where a pair of it lies in a row of another
-  // thread's range (its sums wait for the barrier); null on one thread
+  // several threads, planar: per particle, 1 where a pair of it lies in a row of an earlier
+  // range (its sums wait for the barrier); null on one thread
   const std::uint8_t* halo;
   // one species and one radius: the particle's constants and the pairs' kn, cn
   bool uniform;

@@ -340,7 +340,7 @@ void DemSystem::forces_and_kick(bool first_evaluation) {
         }
 #pragma omp barrier
         for (std::int64_t r = t; r < threads; r += nt)
-          for (const auto& [hb, he] : halo_of_thread_[static_cast<std::size_t>(r)])
+          for (const auto& [hb, he] : halo_runs_[static_cast<std::size_t>(r)])
             sweep::finish_particles(d, hb, he, mine);
       } else {
         const std::int64_t b = n * t / nt, e = n * (t + 1) / nt;
@@ -410,7 +410,7 @@ void DemSystem::find_halo(int threads) {
     thread_begin_[static_cast<std::size_t>(r)] = lo;
   }
   halo_.assign(n, 0);
-  halo_of_thread_.assign(static_cast<std::size_t>(threads), {});
+  halo_runs_.assign(static_cast<std::size_t>(threads), {});
   halo_quiet_.assign(2 * static_cast<std::size_t>(threads), 0);
   for (std::int64_t r = 0; r < threads; ++r) {
     const std::int64_t b = thread_begin_[static_cast<std::size_t>(r)];
@@ -420,7 +420,7 @@ void DemSystem::find_halo(int threads) {
       if (q0 < nl.inc_start[static_cast<std::size_t>(i) + 1] &&
           nl.owner[static_cast<std::size_t>(nl.inc[static_cast<std::size_t>(q0)])] < b) {
         halo_[static_cast<std::size_t>(i)] = 1;
-        auto& runs = halo_of_thread_[static_cast<std::size_t>(r)];
+        auto& runs = halo_runs_[static_cast<std::size_t>(r)];
         const auto ii = static_cast<std::int32_t>(i);
         if (!runs.empty() && runs.back().second == ii)
           ++runs.back().second;
@@ -431,7 +431,7 @@ void DemSystem::find_halo(int threads) {
     // The quiet rows [after the range's last halo particle, before the first row with a
     // partner beyond the range): their slots touch no halo particle, so their blocks skip the
     // halo's test per slot.
-    const auto& runs = halo_of_thread_[static_cast<std::size_t>(r)];
+    const auto& runs = halo_runs_[static_cast<std::size_t>(r)];
     std::int64_t quiet_e = e;
     for (auto k = static_cast<std::size_t>(nl.row_start[static_cast<std::size_t>(b)]);
          k < static_cast<std::size_t>(nl.row_start[static_cast<std::size_t>(e)]); ++k)

@@ -161,7 +161,7 @@ class DemSystem {
   std::vector<std::int64_t> thread_begin_;
   std::vector<std::int64_t> halo_quiet_;  ///< per range: its quiet rows [b, e) (find_halo)
   std::vector<std::uint8_t> halo_;
-  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> halo_of_thread_;  // [b, e)
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> halo_runs_;  // [b, e)
   int halo_threads_ = 0;
   /// per particle: touched a wall at the last evaluation (derived from the wall history)
   std::vector<std::uint8_t> wall_flag_;
