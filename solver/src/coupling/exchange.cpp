@@ -34,18 +34,22 @@ class ClosureExchange final : public Exchange {
     // Blocks of particles: the gather of the cell fields, then the closure over the block in a
     // loop of its own, which vectorises where the closure is branch-free (Di Felice on det_math).
     // Each particle's K depends on it alone: neither blocks nor threads change a bit.
-    const std::size_t n_blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
-    for (std::size_t b = 0; b < n_blocks; ++b)
-      coefficients_block(b * block, std::min(n, (b + 1) * block), p, w, f);
+    // In the weights' ranges: each thread reads the weights it wrote.
+    static_assert(CellWeights::block % block == 0, "the weights' ranges are whole blocks");
+    w.for_ranges([&](int, std::size_t i0, std::size_t i1) {
+      for (std::size_t b = i0; b < i1; b += block) coefficients_block(b, std::min(i1, b + block), p, w, f);
+    });
     s.beta.assign(cells, 0.0);
     s.beta_vx.assign(cells, 0.0);
     s.beta_vy.assign(cells, 0.0);
     const double inv_omega = 1.0 / w.grid().cell_volume();
-    for (std::size_t i = 0; i < n; ++i) {  // serial: deterministic sums
-      const double k = K_[i] * inv_omega;
-      w.spread<3>(i, {k, k * vx0_[i], k * vy0_[i]}, {s.beta, s.beta_vx, s.beta_vy});
-    }
+    // The bits of a serial spread, particle by particle (spread_all).
+    w.spread_all<3>(
+        [&](std::size_t i) {
+          const double k = K_[i] * inv_omega;
+          return std::array<double, 3>{k, k * vx0_[i], k * vy0_[i]};
+        },
+        {std::span<double>(s.beta), std::span<double>(s.beta_vx), std::span<double>(s.beta_vy)});
   }
 
   // K_i and Re_i of particles [i0, i1), at most `block` of them.
@@ -76,27 +80,41 @@ class ClosureExchange final : public Exchange {
   ExchangeLedger apply_forces(dem::Particles& p, const CellWeights& w,
                               const CellFields& f) override {
     const std::size_t n = p.size();
-    pressure_x_.resize(n);
-    pressure_y_.resize(n);
-#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
-    for (std::size_t i = 0; i < n; ++i) {
+    // The forces in the weights' ranges; the ledger's sums per block of particles, then over the
+    // blocks in order: the same bits for any thread count.
+    const std::size_t n_blocks = (n + block - 1) / block;
+    block_ledger_.resize(n_blocks);
+    w.for_ranges([&](int, std::size_t i0, std::size_t i1) {
+      for (std::size_t b = i0; b < i1; b += block) block_ledger_[b / block] = forces_block(b, std::min(i1, b + block), p, w, f);
+    });
+    ExchangeLedger L;
+    L.min_relaxation_time = std::numeric_limits<double>::infinity();
+    for (const ExchangeLedger& B : block_ledger_) {
+      L.drag_on_particles_x += B.drag_on_particles_x;
+      L.drag_on_particles_y += B.drag_on_particles_y;
+      L.pressure_on_particles_y += B.pressure_on_particles_y;
+      L.min_relaxation_time = std::min(L.min_relaxation_time, B.min_relaxation_time);
+      L.max_Re = std::max(L.max_Re, B.max_Re);
+    }
+    return L;
+  }
+
+  // Eq. (1)'s forces on particles [i0, i1), and their part of the ledger.
+  ExchangeLedger forces_block(std::size_t i0, std::size_t i1, dem::Particles& p, const CellWeights& w,
+                              const CellFields& f) const {
+    ExchangeLedger L;
+    L.min_relaxation_time = std::numeric_limits<double>::infinity();
+    for (std::size_t i = i0; i < i1; ++i) {
       const double R = p.radius[i];
       const double V_p = 4.0 / 3.0 * pi * R * R * R;
       const auto [ux_i, uy_i, dpdx_i, dpdy_i] = w.at_particle<4>(i, {f.ux, f.uy, f.dpdx, f.dpdy});
       const double Vdpdx = V_p * dpdx_i, Vdpdy = V_p * dpdy_i;
-      pressure_x_[i] = Vdpdx;
-      pressure_y_[i] = Vdpdy;
       p.fx_ext[i] = K_[i] * (ux_i - vx0_[i]) - Vdpdx;
       p.fy_ext[i] = K_[i] * (uy_i - vy0_[i]) - Vdpdy;
       p.fz_ext[i] = -K_[i] * vz0_[i];
-    }
-    ExchangeLedger L;
-    L.min_relaxation_time = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {  // serial: deterministic sums
-      const double fpy = -pressure_y_[i];
-      L.drag_on_particles_x += p.fx_ext[i] + pressure_x_[i];
-      L.drag_on_particles_y += p.fy_ext[i] - fpy;
-      L.pressure_on_particles_y += fpy;
+      L.drag_on_particles_x += p.fx_ext[i] + Vdpdx;
+      L.drag_on_particles_y += p.fy_ext[i] + Vdpdy;
+      L.pressure_on_particles_y -= Vdpdy;
       if (K_[i] > 0) L.min_relaxation_time = std::min(L.min_relaxation_time, p.mass[i] / K_[i]);
       L.max_Re = std::max(L.max_Re, Re_[i]);
     }
@@ -113,7 +131,7 @@ class ClosureExchange final : public Exchange {
   Closure closure_;
   theory::Material m_;
   std::vector<double> K_, vx0_, vy0_, vz0_, Re_;
-  std::vector<double> pressure_x_, pressure_y_;  // V_p dp/dx, V_p dp/dy at each particle [N]
+  std::vector<ExchangeLedger> block_ledger_;  // the ledger of each block of particles
 };
 
 }  // namespace

@@ -2,10 +2,15 @@
 #include "fluidbed/solver/parallel.hpp"
 #include "../target_clones.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "fluidbed/theory/constants.hpp"
 #include "fluidbed/theory/range_error.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -146,13 +151,73 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   cell_.resize(n * slots_);
   weight_.resize(n * slots_);
   used_.resize(n);
-  // Blocks of particles, each in an instruction-set clone (the weights of a particle depend on
-  // it alone, so neither the blocks nor the threads change a bit).
-  constexpr std::size_t block = weights_block_size;
+  // Ranges of whole blocks, one per thread; the later passes over particles (spread_all, the
+  // exchange's) keep them, so each thread reads back the weights it wrote.
   const std::size_t n_blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) num_threads(parallel::threads_for(std::int64_t(n)))
-  for (std::size_t b = 0; b < n_blocks; ++b)
-    weights_block(b * block, std::min(n, (b + 1) * block), x, y, radius);
+  const auto threads = static_cast<std::size_t>(
+      std::max<std::int64_t>(1, std::min<std::int64_t>(parallel::threads_for(std::int64_t(n)),
+                                                       std::int64_t(n_blocks))));
+  range_begin_.resize(threads + 1);
+  for (std::size_t r = 0; r <= threads; ++r)
+    range_begin_[r] = std::min(n, n_blocks * r / threads * block);
+  const auto cells = static_cast<std::size_t>(grid_.cells());
+  owner_.assign(cells, 0);
+  deferred_.resize(threads);
+  touched_.resize(threads * cells);
+  // Blocks of particles, each in an instruction-set clone (the weights of a particle depend on
+  // it alone, so neither the blocks nor the threads change a bit); then each cell's owner.
+  for_ranges(
+      [&](int r, std::size_t i0, std::size_t i1) {
+        for (std::size_t b = i0; b < i1; b += block) weights_block(b, std::min(i1, b + block), x, y, radius);
+        if (threads > 1) find_owners(r, i0, i1, touched_.data() + std::size_t(r) * cells);
+      },
+      [&] {
+        if (threads == 1) return;
+        for (std::size_t c = 0; c < cells; ++c) {
+          std::size_t r = 0;
+          while (r + 1 < threads && !touched_[r * cells + c]) ++r;
+          owner_[c] = static_cast<int>(r);
+        }
+      });
+  for (auto& d : deferred_) d.clear();
+  if (threads == 1) return;
+  for_ranges([&](int r, std::size_t i0, std::size_t i1) {
+    auto& d = deferred_[static_cast<std::size_t>(r)];
+    for (std::size_t i = i0; i < i1; ++i)
+      for (std::size_t k = 0, base = i * slots_; k < used_[i]; ++k)
+        if (owner_[static_cast<std::size_t>(cell_[base + k])] != r) d.push_back(base + k);
+  });
+}
+
+void CellWeights::find_owners(int, std::size_t i0, std::size_t i1, std::uint8_t* touched) {
+  std::fill(touched, touched + grid_.cells(), std::uint8_t{0});
+  for (std::size_t i = i0; i < i1; ++i)
+    for (std::size_t k = 0, base = i * slots_; k < used_[i]; ++k) touched[cell_[base + k]] = 1;
+}
+
+void CellWeights::for_ranges(const std::function<void(int, std::size_t, std::size_t)>& body,
+                             const std::function<void()>& after) const {
+  const int n_ranges = ranges();
+  if (n_ranges == 1) {
+    body(0, range_begin_[0], range_begin_[1]);
+    if (after) after();
+    return;
+  }
+#pragma omp parallel num_threads(n_ranges)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    for (int r = t; r < n_ranges; r += nt)
+      body(r, range_begin_[static_cast<std::size_t>(r)], range_begin_[static_cast<std::size_t>(r) + 1]);
+    if (after) {
+#pragma omp barrier
+#pragma omp single
+      after();
+    }
+  }
 }
 
 FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
@@ -399,11 +464,16 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
 int CellWeights::voidage(std::span<const double> radius, double eps_floor, double eps_ceiling,
                          std::vector<double>& eps) const {
   const std::size_t n_cells = static_cast<std::size_t>(grid_.cells());
+  if (radius.size() != used_.size())
+    throw std::logic_error("CellWeights::voidage: " + std::to_string(radius.size()) +
+                           " radii for weights of " + std::to_string(used_.size()) + " particles");
   std::vector<double> solid(n_cells, 0.0);
-  for (std::size_t i = 0; i < radius.size(); ++i) {
-    const double R = radius[i];
-    spread(i, 4.0 / 3.0 * pi * R * R * R, solid);
-  }
+  spread_all<1>(
+      [&](std::size_t i) {
+        const double R = radius[i];
+        return std::array<double, 1>{4.0 / 3.0 * pi * R * R * R};
+      },
+      {std::span<double>(solid)});
   eps.resize(n_cells);
   const double omega = grid_.cell_volume();
   int limited = 0;

@@ -1,5 +1,6 @@
 // Particle-to-cell weights and voidage: exact sphere-cell volumes and the linear-hat kernel.
 #include "fluidbed/solver/coupling/voidage.hpp"
+#include "fluidbed/solver/parallel.hpp"
 #include "fluidbed/theory/constants.hpp"
 
 #include <catch2/catch.hpp>
@@ -320,4 +321,65 @@ TEST_CASE("exact weights on a 1 x 1 grid: every particle whole in the one cell, 
   w.voidage(r, 0.0, 1.0, eps);
   const double solid = n * 4.0 / 3.0 * pi * R * R * R;
   CHECK(eps[0] == Approx(1.0 - solid / grid.cell_volume()).epsilon(1e-13));
+}
+
+TEST_CASE("spread_all: the serial spread's bits on any thread count and particle order",
+          "[voidage][determinism]") {
+  // A cell's sum is a chain of additions in particle order; the parallel spread (spread_all,
+  // used by the voidage and the drag coefficients) must give the bits of spread(i) for i = 0,
+  // 1, ... in turn. Reference: that serial loop. 6000 particles (above parallel::min_items) on
+  // 12 x 20 cells, in layers by height (few slots on an earlier range's cells) and shuffled
+  // (most slots deferred); 2 and 3 threads (3: a middle range that both owns cells and defers).
+  const CellGrid grid{12, 20, 0.006, 0.01, 2e-4, false};
+  const double R = 1e-4;
+  const std::size_t n = 6000;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, grid.height - R);
+  std::vector<double> x(n), y(n), r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = ux(rng);
+    y[i] = uy(rng);
+    r[i] = R * (0.8 + 0.4 * static_cast<double>(i % 7) / 6.0);
+  }
+  for (const bool layered : {true, false}) {
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    if (layered) std::sort(order.begin(), order.end(), [&](auto a, auto b) { return y[a] < y[b]; });
+    std::vector<double> xs(n), ys(n), rs(n), value(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      xs[k] = x[order[k]], ys[k] = y[order[k]], rs[k] = r[order[k]];
+      value[k] = 1.0 + 1e-3 * static_cast<double>(order[k] % 101);
+    }
+    for (const VoidageMethod method : {VoidageMethod::exact, VoidageMethod::kernel}) {
+      CellWeights w(grid, method, 1.2 * R);
+      const auto cells = static_cast<std::size_t>(grid.cells());
+      fluidbed::parallel::set_max_threads(1);
+      w.update(xs, ys, rs);
+      REQUIRE(w.ranges() == 1);
+      std::vector<double> reference(cells, 0.0), ref_eps;
+      for (std::size_t i = 0; i < n; ++i) w.spread(i, value[i], reference);
+      w.voidage(rs, 0.0, 1.0, ref_eps);
+      for (const int threads : {1, 2, 3}) {
+        INFO("layered " << layered << ", method " << to_string(method) << ", threads " << threads);
+        fluidbed::parallel::set_max_threads(threads);
+        w.update(xs, ys, rs);
+        CHECK(w.ranges() == threads);
+        // not vacuous: ranges meet on shared cells (layered), or share most cells (shuffled)
+        if (threads > 1) CHECK(w.deferred_slots() > (layered ? 10u : n));
+        std::vector<double> a(cells, 0.0), b(cells, 0.0), eps;
+        w.spread_all<2>([&](std::size_t i) { return std::array<double, 2>{value[i], 2.0 * value[i]}; },
+                        {std::span<double>(a), std::span<double>(b)});
+        w.voidage(rs, 0.0, 1.0, eps);
+        std::size_t differ = 0;
+        for (std::size_t c = 0; c < cells; ++c) differ += a[c] != reference[c] || eps[c] != ref_eps[c];
+        CHECK(differ == 0);
+        // the second field's chain is the first's, term by term doubled: exactly 2 a (a power
+        // of two scales every partial sum without rounding)
+        std::size_t differ_b = 0;
+        for (std::size_t c = 0; c < cells; ++c) differ_b += b[c] != 2.0 * a[c];
+        CHECK(differ_b == 0);
+      }
+    }
+  }
+  fluidbed::parallel::set_max_threads(0);
 }

@@ -23,6 +23,7 @@
 //    surface over one more cell.
 // Voidage eps_c = 1 - sum_i w_ic V_p,i / Omega_c, limited to [eps_floor, eps_ceiling].
 #include <array>
+#include <functional>
 #include <span>
 #include <string_view>
 #include <cstdint>
@@ -109,6 +110,60 @@ class CellWeights {
     }
   }
 
+  /// The spread of one value per particle, values(i) -> std::array<double, N>, over all the
+  /// particles at once, in parallel over the particle ranges of update(), with the bits of
+  /// spread(i, values(i), fields) for i = 0, 1, ... in turn. A cell's sum is a chain of
+  /// additions in particle order, so each range adds into the cells whose first contribution is
+  /// its own (the cell's owner: the lowest range with a used slot on it), and the slots on a
+  /// cell owned by an earlier range (deferred_) are added after a barrier, range by range, in
+  /// order. With particles roughly in spatial order (the packing's layers) few slots are
+  /// deferred; with none in order the deferred pass is the serial spread.
+  template <std::size_t N, class Values>
+  void spread_all(const Values& values, const std::array<std::span<double>, N>& fields) const {
+    const auto add = [&](std::size_t i, std::size_t slot) {
+      const std::array<double, N> v = values(i);
+      const double w = weight_[slot];
+      const int c = cell_[slot];
+      for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * v[f];
+    };
+    for_ranges(
+        [&](int r, std::size_t i0, std::size_t i1) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            const std::array<double, N> v = values(i);
+            const std::size_t base = i * slots_;
+            for (std::size_t k = 0, used = used_[i]; k < used; ++k) {
+              const double w = weight_[base + k];
+              const int c = cell_[base + k];
+              if (owner_[static_cast<std::size_t>(c)] != r) continue;  // deferred
+              for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * v[f];
+            }
+          }
+        },
+        [&] {
+          for (const auto& slots : deferred_)
+            for (const std::size_t slot : slots) add(slot / slots_, slot);
+        });
+  }
+
+  /// Particle ranges of the parallel passes, fixed by update(): range r holds particles
+  /// [range_begin(r), range_begin(r + 1)), whole blocks of `block` particles.
+  int ranges() const { return static_cast<int>(range_begin_.size()) - 1; }
+  std::size_t range_begin(int r) const { return range_begin_[static_cast<std::size_t>(r)]; }
+  /// Slots whose cell an earlier range owns, over all ranges: the serial part of spread_all.
+  std::size_t deferred_slots() const {
+    std::size_t s = 0;
+    for (const auto& d : deferred_) s += d.size();
+    return s;
+  }
+  /// Particles per block of the ranges (a multiple of any block a caller sweeps in).
+  static constexpr std::size_t block = 256;
+  /// Runs body(r, i0, i1) for every range r, in parallel (a thread per range where the
+  /// runtime gives as many; else each thread takes every nt-th range), then, where `after` is
+  /// set, after(): on one thread, once every range's body has returned. Every thread touches
+  /// the same particles in each pass (no particle's data moves between cores' caches).
+  void for_ranges(const std::function<void(int, std::size_t, std::size_t)>& body,
+                  const std::function<void()>& after = {}) const;
+
   /// Slots a sum (at_particle, spread) runs over for particle i: all of them where there are
   /// few (a fixed trip count, no mispredicted loop exit), else the used ones. An unused slot
   /// adds w = 0 times a finite value, to or from one of the particle's own cells (the exact
@@ -129,7 +184,9 @@ class CellWeights {
     double lo_x, hi_x, lo_y, hi_y, dx, dy;
   };
   /// Particles per weights_block.
-  static constexpr std::size_t weights_block_size = 256;
+  static constexpr std::size_t weights_block_size = block;
+  /// After the weights: each cell's owner and each range's deferred slots (spread_all).
+  void find_owners(int r, std::size_t i0, std::size_t i1, std::uint8_t* touched);
   /// The exact weights of particle i, but for a sphere inside one cell or cut by one face only:
   /// then its cells and `face`, the distance of that face from the centre (R: none), and true.
   bool exact_weights(std::size_t i, double xi, double yi, double R, const Extent& e, double& face);
@@ -146,6 +203,10 @@ class CellWeights {
   /// for the exact weights, cell 0 for the kernel's), which changes no sum (slots_in_sums).
   std::vector<std::uint32_t> used_;
   bool all_slots_in_sums_ = false;
+  std::vector<std::size_t> range_begin_{0, 0};  ///< ranges() + 1 particle indices
+  std::vector<int> owner_;                        ///< per cell: the lowest range adding to it
+  std::vector<std::vector<std::size_t>> deferred_;  ///< per range: slots on earlier ranges' cells
+  std::vector<std::uint8_t> touched_;             ///< ranges() x cells: a used slot of r on c
 };
 
 /// Volume of the part of a sphere (centre height y_c, radius R) between the planes y = a and
