@@ -27,9 +27,9 @@ class ClosureExchange final : public Exchange {
     const std::size_t n = p.size();
     const std::size_t cells = static_cast<std::size_t>(w.grid().cells());
     K_.resize(n);
-    vx0_.assign(p.vx.begin(), p.vx.end());
-    vy0_.assign(p.vy.begin(), p.vy.end());
-    vz0_.assign(p.vz.begin(), p.vz.end());
+    vx0_.resize(n);
+    vy0_.resize(n);
+    vz0_.resize(n);
     Re_.resize(n);
     // Blocks of particles: the gather of the cell fields, then the closure over the block in a
     // loop of its own, which vectorises where the closure is branch-free (Di Felice on det_math).
@@ -59,6 +59,10 @@ class ClosureExchange final : public Exchange {
     const double stokes = 3.0 * pi * m_.mu;
     std::array<double, block> eps_b, Re_b;
     const std::size_t m = i1 - i0;
+    // v^n, held for the forces after the fluid step (copied here, by the thread that reads it)
+    std::copy(p.vx.begin() + std::ptrdiff_t(i0), p.vx.begin() + std::ptrdiff_t(i1), vx0_.begin() + std::ptrdiff_t(i0));
+    std::copy(p.vy.begin() + std::ptrdiff_t(i0), p.vy.begin() + std::ptrdiff_t(i1), vy0_.begin() + std::ptrdiff_t(i0));
+    std::copy(p.vz.begin() + std::ptrdiff_t(i0), p.vz.begin() + std::ptrdiff_t(i1), vz0_.begin() + std::ptrdiff_t(i0));
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i0 + k;
       const auto [eps_i, ux_i, uy_i] = w.at_particle<3>(i, {f.eps, f.ux, f.uy});
