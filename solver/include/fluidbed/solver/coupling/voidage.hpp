@@ -126,16 +126,28 @@ class CellWeights {
       const int c = cell_[slot];
       for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * v[f];
     };
+    const bool one_range = ranges() == 1;
     for_ranges(
         [&](int r, std::size_t i0, std::size_t i1) {
+          if (one_range) {  // no cell is deferred: the serial spread itself
+            for (std::size_t i = i0; i < i1; ++i) spread<N>(i, values(i), fields);
+            return;
+          }
           for (std::size_t i = i0; i < i1; ++i) {
             const std::array<double, N> v = values(i);
             const std::size_t base = i * slots_;
-            for (std::size_t k = 0, used = used_[i]; k < used; ++k) {
+            const std::size_t used = used_[i];
+            std::array<double, N> sink{};
+            // as spread(): a fixed trip count where the slots are few, the unused slots and
+            // those on an earlier range's cell (deferred) adding into the sink
+            for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
               const double w = weight_[base + k];
               const int c = cell_[base + k];
-              if (owner_[static_cast<std::size_t>(c)] != r) continue;  // deferred
-              for (std::size_t f = 0; f < N; ++f) fields[f][c] += w * v[f];
+              const bool mine = k < used && owner_[static_cast<std::size_t>(c)] == r;
+              for (std::size_t f = 0; f < N; ++f) {
+                double* t = mine ? &fields[f][c] : &sink[f];
+                *t += w * v[f];
+              }
             }
           }
         },
