@@ -94,7 +94,7 @@ PY
 
 machine_json start
 echo "[bench] ${FLUIDBED_BENCH_PARTICLES:-paper-size} particles per bed, DEM cache $cache"
-for exe in bm_dem_step bm_coupled; do
+for exe in bm_dem_step bm_coupled bm_machine; do
   echo "[bench] $exe"
   "$build/benchmarks/$exe" --benchmark_out="$out/$exe.json" --benchmark_out_format=json \
     --benchmark_repetitions="$reps"
