@@ -96,18 +96,7 @@ class CellWeights {
   template <std::size_t N>
   void spread(std::size_t i, const std::array<double, N>& values,
               const std::array<std::span<double>, N>& fields) const {
-    const std::size_t base = i * slots_;
-    const std::size_t used = used_[i];
-    std::array<double, N> sink{};
-    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
-      const double w = weight_[base + k];
-      const int c = cell_[base + k];
-      const bool real = k < used;
-      for (std::size_t f = 0; f < N; ++f) {
-        double* t = real ? &fields[f][c] : &sink[f];
-        *t += w * values[f];
-      }
-    }
+    spread_where(i, values, fields, [](int) { return true; });
   }
 
   /// The spread of one value per particle, values(i) -> std::array<double, N>, over all the
@@ -133,23 +122,9 @@ class CellWeights {
             for (std::size_t i = i0; i < i1; ++i) spread<N>(i, values(i), fields);
             return;
           }
-          for (std::size_t i = i0; i < i1; ++i) {
-            const std::array<double, N> v = values(i);
-            const std::size_t base = i * slots_;
-            const std::size_t used = used_[i];
-            std::array<double, N> sink{};
-            // as spread(): a fixed trip count where the slots are few, the unused slots and
-            // those on an earlier range's cell (deferred) adding into the sink
-            for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
-              const double w = weight_[base + k];
-              const int c = cell_[base + k];
-              const bool mine = k < used && owner_[static_cast<std::size_t>(c)] == r;
-              for (std::size_t f = 0; f < N; ++f) {
-                double* t = mine ? &fields[f][c] : &sink[f];
-                *t += w * v[f];
-              }
-            }
-          }
+          // the slots on an earlier range's cell are deferred
+          const auto owned = [&](int c) { return owner_[static_cast<std::size_t>(c)] == r; };
+          for (std::size_t i = i0; i < i1; ++i) spread_where(i, values(i), fields, owned);
         },
         [&] {
           for (const auto& slots : deferred_)
@@ -175,6 +150,25 @@ class CellWeights {
   /// the same particles in each pass (no particle's data moves between cores' caches).
   void for_ranges(const std::function<void(int, std::size_t, std::size_t)>& body,
                   const std::function<void()>& after = {}) const;
+
+  /// spread() of the used slots whose cell c has where(c): a fixed trip count where the slots
+  /// are few, the others adding into a sink.
+  template <std::size_t N, class Where>
+  void spread_where(std::size_t i, const std::array<double, N>& values,
+                    const std::array<std::span<double>, N>& fields, const Where& where) const {
+    const std::size_t base = i * slots_;
+    const std::size_t used = used_[i];
+    std::array<double, N> sink{};
+    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
+      const double w = weight_[base + k];
+      const int c = cell_[base + k];
+      const bool real = k < used && where(c);
+      for (std::size_t f = 0; f < N; ++f) {
+        double* t = real ? &fields[f][c] : &sink[f];
+        *t += w * values[f];
+      }
+    }
+  }
 
   /// Slots a sum (at_particle, spread) runs over for particle i: all of them where there are
   /// few (a fixed trip count, no mispredicted loop exit), else the used ones. An unused slot
