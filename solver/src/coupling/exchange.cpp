@@ -10,6 +10,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace fluidbed::coupling {
 
@@ -25,6 +27,7 @@ class ClosureExchange final : public Exchange {
   void coefficients(const dem::Particles& p, const CellWeights& w, const CellFields& f,
                     ExchangeSources& s) override {
     const std::size_t n = p.size();
+    require_same_particles(w, n);
     const std::size_t cells = static_cast<std::size_t>(w.grid().cells());
     K_.resize(n);
     vx0_.resize(n);
@@ -84,6 +87,10 @@ class ClosureExchange final : public Exchange {
   ExchangeLedger apply_forces(dem::Particles& p, const CellWeights& w,
                               const CellFields& f) override {
     const std::size_t n = p.size();
+    require_same_particles(w, n);
+    if (K_.size() != n)
+      throw std::logic_error("Exchange::apply_forces: coefficients of " + std::to_string(K_.size()) +
+                             " particles for " + std::to_string(n));
     // The forces in the weights' ranges; the ledger's sums per block of particles, then over the
     // blocks in order: the same bits for any thread count.
     const std::size_t n_blocks = (n + block - 1) / block;
@@ -131,6 +138,14 @@ class ClosureExchange final : public Exchange {
   }
 
  private:
+  // The passes run over the weights' particle ranges: the weights must be those of p.
+  static void require_same_particles(const CellWeights& w, std::size_t n) {
+    const std::size_t weighted = w.range_begin(w.ranges());
+    if (weighted != n)
+      throw std::logic_error("Exchange: weights of " + std::to_string(weighted) + " particles for " +
+                             std::to_string(n) + " (CellWeights::update with these particles first)");
+  }
+
   static constexpr std::size_t block = 256;
   Closure closure_;
   theory::Material m_;

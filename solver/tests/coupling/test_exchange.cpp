@@ -92,3 +92,22 @@ TEST_CASE("momentum ledger closes to round-off", "[exchange]") {
     CHECK(std::abs(ledger.drag_on_particles_y - ly) < 1e-11 * scale);
   }
 }
+
+TEST_CASE("the exchange refuses weights of other particles", "[exchange][errors]") {
+  // The passes run over the weights' particle ranges, so weights updated for n particles cannot
+  // serve a set of m != n: a logic error naming both counts, not a read past the weights.
+  const auto& pre = theory::preset("water-glass");
+  const CellGrid grid{4, 4, 0.002, 0.002, 2e-4, false};
+  CellWeights w(grid, VoidageMethod::exact, 1e-4);
+  auto p = make_particles(3, 1e-4, pre.material.rho_p);
+  for (std::size_t i = 0; i < 3; ++i) p.x[i] = p.y[i] = 0.0005 * double(i + 1);
+  w.update(p.x, p.y, p.radius);
+  std::vector<double> eps(16, 0.6), zero(16, 0.0);
+  const CellFields f{eps, zero, zero, zero, zero};
+  ExchangeSources s;
+  auto ex = make_exchange("difelice", pre.material);
+  auto more = make_particles(4, 1e-4, pre.material.rho_p);
+  CHECK_THROWS_WITH(ex->coefficients(more, w, f, s), Catch::Contains("weights of 3 particles for 4"));
+  ex->coefficients(p, w, f, s);  // the matching set is accepted
+  CHECK_THROWS_WITH(ex->apply_forces(more, w, f), Catch::Contains("weights of 3 particles for 4"));
+}
