@@ -2,15 +2,15 @@
 //
 // BM_parallel_region: one empty OpenMP region of two threads (start and join); with the barrier
 // and a `single` that a two-phase pass (CellWeights::spread_all, a split solve) adds. The
-// threads spin between regions (the benchmark runs them back to back), so this is the cost of
-// the runtime's handshake alone.
+// regions run back to back under the runtime's default wait policy (this program does not set
+// fluidbed's GOMP_SPINCOUNT), so the threads spin between them: the runtime's handshake alone.
 // BM_core_to_core: one cache line passed between two threads and back (std::atomic, acquire and
 // release); the counter one_way_ns is half the round trip: how long a value written on one core
 // takes to reach the other. A parallel pass whose threads read what the other wrote pays it per
 // line, and a region's start and join pay it a few times.
 //
-// On the project's 2-core AMD EPYC VM (2026-12-23) a line took about 220 ns one way and an empty
-// region 3.4 us; the fluid step's pieces on the paper's 36 x 100 grid take 5-220 us on one
+// On the project's 2-core AMD EPYC VM (2026-12-23) a line took 175-220 ns one way, an empty
+// region 2.9 us and one with the barrier 5.5 us; the fluid step's pieces on the paper's 36 x 100 grid take 5-220 us on one
 // thread, which is why they stay serial (README, Status).
 #include <benchmark/benchmark.h>
 
@@ -40,7 +40,7 @@ void BM_parallel_region(benchmark::State& state) {
 #endif
     }
   }
-  state.counters["threads"] = team;
+  state.counters["team"] = team;  // the threads the runtime gave
 }
 BENCHMARK(BM_parallel_region)->Arg(0)->Arg(1)->ArgName("barrier")->UseRealTime();
 

@@ -1,6 +1,7 @@
 // Momentum exchange: drag equals the theory closure; the ledger closes to round-off (the fluid
 // loses what the particles gain, Eq. (6)).
 #include "fluidbed/solver/coupling/exchange.hpp"
+#include "fluidbed/solver/parallel.hpp"
 #include "fluidbed/theory/drag.hpp"
 #include "fluidbed/theory/constants.hpp"
 
@@ -110,4 +111,74 @@ TEST_CASE("the exchange refuses weights of other particles", "[exchange][errors]
   CHECK_THROWS_WITH(ex->coefficients(more, w, f, s), Catch::Contains("weights of 3 particles for 4"));
   ex->coefficients(p, w, f, s);  // the matching set is accepted
   CHECK_THROWS_WITH(ex->apply_forces(more, w, f), Catch::Contains("weights of 3 particles for 4"));
+}
+
+TEST_CASE("the exchange gives the same bits on 1, 2 and 3 threads", "[exchange][determinism]") {
+  // 6000 particles (above parallel::min_items, so the weights' ranges are one per thread):
+  // the sources (the parallel spread), the forces and the ledger (summed per block of 256
+  // particles, then over the blocks) must not depend on the thread count. Reference: 1 thread,
+  // to the bit. And the ledger still closes (1e-11 of the magnitudes, as above).
+  const auto& pre = theory::preset("alumina-air");
+  const CellGrid grid{25, 100, 0.005, 0.03, 7e-5, false};
+  const double R = 3.5e-5;
+  const std::size_t n = 6000;
+  auto p = make_particles(n, R, pre.material.rho_p);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, 0.015), uv(-0.02, 0.02);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] = ux(rng);
+    p.y[i] = uy(rng);
+    p.vx[i] = uv(rng);
+    p.vy[i] = uv(rng);
+  }
+  const std::size_t cells = std::size_t(grid.cells());
+  std::vector<double> fx(cells), fy(cells), gx(cells), gy(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    fx[c] = uv(rng);
+    fy[c] = 0.01 + uv(rng);
+    gx[c] = 10 * uv(rng);
+    gy[c] = -11.8 + uv(rng);
+  }
+  struct Result {
+    ExchangeSources s;
+    std::vector<double> fx_ext, fy_ext, fz_ext;
+    ExchangeLedger ledger;
+  };
+  const auto run = [&](int threads) {
+    fluidbed::parallel::set_max_threads(threads);
+    CellWeights w(grid, VoidageMethod::exact, R);
+    w.update(p.x, p.y, p.radius);
+    CHECK(w.ranges() == threads);
+    std::vector<double> eps;
+    w.voidage(p.radius, 0.25, 1.0, eps);
+    const CellFields f{eps, fx, fy, gx, gy};
+    auto ex = make_exchange("difelice", pre.material);
+    Result r;
+    ex->coefficients(p, w, f, r.s);
+    auto q = p;
+    r.ledger = ex->apply_forces(q, w, f);
+    r.fx_ext = q.fx_ext, r.fy_ext = q.fy_ext, r.fz_ext = q.fz_ext;
+    const auto [lx, ly] = fluid_drag_loss(r.s, f, grid.cell_volume());
+    const double scale = std::abs(r.ledger.drag_on_particles_y) + std::abs(r.ledger.drag_on_particles_x);
+    CHECK(std::abs(r.ledger.drag_on_particles_y - ly) < 1e-11 * scale);
+    CHECK(std::abs(r.ledger.drag_on_particles_x - lx) < 1e-11 * scale);
+    return r;
+  };
+  const Result a = run(1);
+  for (int threads : {2, 3}) {
+    INFO("threads " << threads);
+    const Result b = run(threads);
+    CHECK(b.s.beta == a.s.beta);
+    CHECK(b.s.beta_vx == a.s.beta_vx);
+    CHECK(b.s.beta_vy == a.s.beta_vy);
+    CHECK(b.fx_ext == a.fx_ext);
+    CHECK(b.fy_ext == a.fy_ext);
+    CHECK(b.fz_ext == a.fz_ext);
+    CHECK(b.ledger.drag_on_particles_x == a.ledger.drag_on_particles_x);
+    CHECK(b.ledger.drag_on_particles_y == a.ledger.drag_on_particles_y);
+    CHECK(b.ledger.pressure_on_particles_y == a.ledger.pressure_on_particles_y);
+    CHECK(b.ledger.min_relaxation_time == a.ledger.min_relaxation_time);
+    CHECK(b.ledger.max_Re == a.ledger.max_Re);
+  }
+  fluidbed::parallel::set_max_threads(0);
 }

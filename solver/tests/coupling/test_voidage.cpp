@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -355,7 +357,7 @@ TEST_CASE("spread_all: the serial spread's bits on any thread count and particle
       const auto cells = static_cast<std::size_t>(grid.cells());
       fluidbed::parallel::set_max_threads(1);
       w.update(xs, ys, rs);
-      REQUIRE(w.ranges() == 1);
+      CHECK(w.ranges() == 1);
       std::vector<double> reference(cells, 0.0), ref_eps;
       for (std::size_t i = 0; i < n; ++i) w.spread(i, value[i], reference);
       w.voidage(rs, 0.0, 1.0, ref_eps);
@@ -366,15 +368,30 @@ TEST_CASE("spread_all: the serial spread's bits on any thread count and particle
         CHECK(w.ranges() == threads);
         // not vacuous: ranges meet on shared cells (layered), or share most cells (shuffled)
         if (threads > 1) CHECK(w.deferred_slots() > (layered ? 10u : n));
-        std::vector<double> a(cells, 0.0), b(cells, 0.0), eps;
+        std::vector<double> a(cells, 0.0), b(cells, 0.0), eps, nested(cells, 0.0);
         w.spread_all<2>([&](std::size_t i) { return std::array<double, 2>{value[i], 2.0 * value[i]}; },
                         {std::span<double>(a), std::span<double>(b)});
         w.voidage(rs, 0.0, 1.0, eps);
+        // Fewer threads than ranges: inside a parallel region (nested regions off) the one
+        // thread takes every range in turn, then the deferred slots.
+        const int levels = omp_get_max_active_levels();
+        omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+        {
+#pragma omp single
+          w.spread_all<1>([&](std::size_t i) { return std::array<double, 1>{value[i]}; },
+                          {std::span<double>(nested)});
+        }
+        omp_set_max_active_levels(levels);
+        std::size_t differ_nested = 0;
+        for (std::size_t c = 0; c < cells; ++c) differ_nested += nested[c] != reference[c];
+        CHECK(differ_nested == 0);
         std::size_t differ = 0;
         for (std::size_t c = 0; c < cells; ++c) differ += a[c] != reference[c] || eps[c] != ref_eps[c];
         CHECK(differ == 0);
-        // the second field's chain is the first's, term by term doubled: exactly 2 a (a power
-        // of two scales every partial sum without rounding)
+        // the second field gets the first's chain, term by term doubled: exactly 2 a (a power
+        // of two scales every partial sum without rounding). This checks the fields' indexing,
+        // not the order, which the comparison with the reference above does.
         std::size_t differ_b = 0;
         for (std::size_t c = 0; c < cells; ++c) differ_b += b[c] != 2.0 * a[c];
         CHECK(differ_b == 0);

@@ -8,8 +8,9 @@
 namespace fluidbed::parallel {
 
 /// Below this many items (particles) a loop runs serially: a parallel region's start-up and
-/// barrier cost more than it saves. Results are identical either way (static schedules, serial
-/// reductions of the sums that are written out).
+/// barrier cost more than it saves. Results are identical either way (static schedules; the
+/// sums that are written out are serial, in fixed blocks, or in the serial order, e.g.
+/// CellWeights::spread_all).
 inline constexpr std::int64_t min_items = 4096;
 
 /// Threads a run may use: set by `run.threads` / `--threads` (> 0), or 0 for automatic. The

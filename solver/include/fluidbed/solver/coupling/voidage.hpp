@@ -146,8 +146,9 @@ class CellWeights {
   static constexpr std::size_t block = 256;
   /// Runs body(r, i0, i1) for every range r, in parallel (a thread per range where the
   /// runtime gives as many; else each thread takes every nt-th range), then, where `after` is
-  /// set, after(): on one thread, once every range's body has returned. Every thread touches
-  /// the same particles in each pass (no particle's data moves between cores' caches).
+  /// set, after(): on one thread, once every range's body has returned. A thread's body reads
+  /// the particles its update() body wrote (after() and spread_all's deferred slots read across
+  /// ranges). The ranges are those of the last update(), whatever the thread count since.
   void for_ranges(const std::function<void(int, std::size_t, std::size_t)>& body,
                   const std::function<void()>& after = {}) const;
 
