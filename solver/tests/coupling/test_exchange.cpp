@@ -25,6 +25,33 @@ dem::Particles make_particles(std::size_t n, double R, double rho_p) {
   }
   return p;
 }
+// n particles at random in the lower part of the grid (y below y_max) with random velocities,
+// and random cell fields ux, uy, dp/dx, dp/dy about an upward flow against gravity's gradient.
+struct RandomBed {
+  dem::Particles p;
+  std::vector<double> ux, uy, dpdx, dpdy;
+};
+RandomBed random_bed(std::size_t n, double R, double rho_p, const CellGrid& grid, double y_max,
+                     unsigned seed) {
+  RandomBed b{make_particles(n, R, rho_p), {}, {}, {}, {}};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, y_max), uv(-0.02, 0.02);
+  for (std::size_t i = 0; i < n; ++i) {
+    b.p.x[i] = ux(rng);
+    b.p.y[i] = uy(rng);
+    b.p.vx[i] = uv(rng);
+    b.p.vy[i] = uv(rng);
+  }
+  const auto cells = static_cast<std::size_t>(grid.cells());
+  for (auto* v : {&b.ux, &b.uy, &b.dpdx, &b.dpdy}) v->resize(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    b.ux[c] = uv(rng);
+    b.uy[c] = 0.01 + uv(rng);
+    b.dpdx[c] = 10 * uv(rng);
+    b.dpdy[c] = -11.8 + uv(rng);
+  }
+  return b;
+}
 }  // namespace
 
 TEST_CASE("one particle in uniform flow gets the closure's drag", "[exchange]") {
@@ -58,27 +85,10 @@ TEST_CASE("momentum ledger closes to round-off", "[exchange]") {
   const double R = 3.5e-5;
   for (auto method : {VoidageMethod::exact, VoidageMethod::kernel}) {
     CellWeights w(grid, method, R);
-    const std::size_t n = 3000;
-    auto p = make_particles(n, R, pre.material.rho_p);
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, 0.01), uv(-0.02, 0.02);
-    for (std::size_t i = 0; i < n; ++i) {
-      p.x[i] = ux(rng);
-      p.y[i] = uy(rng);
-      p.vx[i] = uv(rng);
-      p.vy[i] = uv(rng);
-    }
+    auto [p, fx, fy, gx, gy] = random_bed(3000, R, pre.material.rho_p, grid, 0.01, 3);
     w.update(p.x, p.y, p.radius);
     std::vector<double> eps;
     w.voidage(p.radius, 0.25, 1.0, eps);
-    const std::size_t cells = eps.size();
-    std::vector<double> fx(cells), fy(cells), gx(cells), gy(cells);
-    for (std::size_t c = 0; c < cells; ++c) {
-      fx[c] = uv(rng);
-      fy[c] = 0.01 + uv(rng);
-      gx[c] = 10 * uv(rng);
-      gy[c] = -11.8 + uv(rng);
-    }
     const CellFields f{eps, fx, fy, gx, gy};
     auto ex = make_exchange("difelice", pre.material);
     ExchangeSources s;
@@ -121,24 +131,7 @@ TEST_CASE("the exchange gives the same bits on 1, 2 and 3 threads", "[exchange][
   const auto& pre = theory::preset("alumina-air");
   const CellGrid grid{25, 100, 0.005, 0.03, 7e-5, false};
   const double R = 3.5e-5;
-  const std::size_t n = 6000;
-  auto p = make_particles(n, R, pre.material.rho_p);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, 0.015), uv(-0.02, 0.02);
-  for (std::size_t i = 0; i < n; ++i) {
-    p.x[i] = ux(rng);
-    p.y[i] = uy(rng);
-    p.vx[i] = uv(rng);
-    p.vy[i] = uv(rng);
-  }
-  const std::size_t cells = std::size_t(grid.cells());
-  std::vector<double> fx(cells), fy(cells), gx(cells), gy(cells);
-  for (std::size_t c = 0; c < cells; ++c) {
-    fx[c] = uv(rng);
-    fy[c] = 0.01 + uv(rng);
-    gx[c] = 10 * uv(rng);
-    gy[c] = -11.8 + uv(rng);
-  }
+  const auto [p, fx, fy, gx, gy] = random_bed(6000, R, pre.material.rho_p, grid, 0.015, 5);
   struct Result {
     ExchangeSources s;
     std::vector<double> fx_ext, fy_ext, fz_ext;
