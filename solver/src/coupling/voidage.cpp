@@ -169,7 +169,7 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   for_ranges(
       [&](int r, std::size_t i0, std::size_t i1) {
         for (std::size_t b = i0; b < i1; b += block) weights_block(b, std::min(i1, b + block), x, y, radius);
-        if (threads > 1) find_owners(r, i0, i1, touched_.data() + std::size_t(r) * cells);
+        if (threads > 1) mark_touched(i0, i1, touched_.data() + std::size_t(r) * cells);
       },
       [&] {
         if (threads == 1) return;
@@ -189,7 +189,7 @@ void CellWeights::update(std::span<const double> x, std::span<const double> y,
   });
 }
 
-void CellWeights::find_owners(int, std::size_t i0, std::size_t i1, std::uint8_t* touched) {
+void CellWeights::mark_touched(std::size_t i0, std::size_t i1, std::uint8_t* touched) const {
   std::fill(touched, touched + grid_.cells(), std::uint8_t{0});
   for (std::size_t i = i0; i < i1; ++i)
     for (std::size_t k = 0, base = i * slots_; k < used_[i]; ++k) touched[cell_[base + k]] = 1;

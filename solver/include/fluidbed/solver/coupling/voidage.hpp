@@ -192,8 +192,9 @@ class CellWeights {
   };
   /// Particles per weights_block.
   static constexpr std::size_t weights_block_size = block;
-  /// After the weights: each cell's owner and each range's deferred slots (spread_all).
-  void find_owners(int r, std::size_t i0, std::size_t i1, std::uint8_t* touched);
+  /// touched[c] = 1 for every cell c a used slot of particles [i0, i1) lies on, else 0 (the
+  /// owners of spread_all are the lowest range that touched each cell).
+  void mark_touched(std::size_t i0, std::size_t i1, std::uint8_t* touched) const;
   /// The exact weights of particle i, but for a sphere inside one cell or cut by one face only:
   /// then its cells and `face`, the distance of that face from the centre (R: none), and true.
   bool exact_weights(std::size_t i, double xi, double yi, double R, const Extent& e, double& face);
