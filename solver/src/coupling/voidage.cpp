@@ -228,12 +228,14 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     for (std::size_t i = i0; i < i1; ++i) kernel_weights(i, x[i], y[i]);
     return;
   }
-  // The exact weights in three passes over the block, so that the divisions of many particles
-  // overlap (one particle's are a chain of dependent divisions): (1) the floors of the sphere's
-  // extent in cells, vectorised; (2) per particle, its cells and every case but the commonest (a
-  // sphere inside one cell or cut by one face only), which leaves the distance of its one
-  // cutting face (R: none); (3) that case's weights, vectorised. The operations and their order
-  // are those of one particle at a time (same bits, tested).
+  // The exact weights in passes over the block, so that the divisions of many particles overlap
+  // (one particle's are a chain of dependent divisions) and the commonest case (a sphere inside
+  // one cell or cut by one face only: about 90 % of the paper's water bed) takes no branch:
+  // (1) the floors of the sphere's extent in cells, vectorised; (2a) that case's test, cells and
+  // the distance of its one cutting face (R: none), vectorised, in a box with walls; (2b) its
+  // slots, and every other particle through exact_weights, which leaves the same for that case
+  // (a periodic box); (3) that case's weights, vectorised. The operations and their order are
+  // those of one particle at a time (same bits, tested).
   const double dx = grid_.dx(), dy = grid_.dy();
   const std::size_t m = i1 - i0;
   std::array<double, weights_block_size> lo_x, hi_x, lo_y, hi_y, face, w0, w1;
@@ -245,11 +247,62 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     lo_y[k] = std::floor((yi - R) / dy);
     hi_y[k] = std::floor((yi + R) / dy);
   }
+  // (2a) The commonest cases without a branch, vectorised: a sphere inside one cell, or cut by
+  // one face only, in a grid with walls (exact_weights' first branch, the same values: same
+  // bits). Cell indices are exact small integers in doubles here; |x1| < R is -R < x1 < R in
+  // one test (GCC 12 leaves the loop unvectorised with the two comparisons).
+  std::array<double, weights_block_size> cell0, cell1;
+  std::array<std::uint8_t, weights_block_size> fast;
+  if (grid_.periodic_x) {
+    fast.fill(0);
+  } else {
+    const double last_col = grid_.nx - 1, last_row = grid_.ny - 1, nx = grid_.nx;
+    const double max_cols = span_x_, max_rows = span_y_;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double xi = x[i0 + k], yi = y[i0 + k], R = radius[i0 + k];
+      const double col = std::max(0.0, lo_x[k]), row = std::max(0.0, lo_y[k]);
+      const double n_cols = std::min(std::min(last_col, hi_x[k]) - col + 1, max_cols);
+      const double n_rows = std::min(std::min(last_row, hi_y[k]) - row + 1, max_rows);
+      // exact_weights' x_face(0..2), y_face(0..2): a wall cell's outer face at the sphere's edge
+      const double x_0 = col * dx - xi, x_1 = (col + 1) * dx - xi, x_2 = (col + 2) * dx - xi;
+      const double y_0 = row * dy - yi, y_1 = (row + 1) * dy - yi, y_2 = (row + 2) * dy - yi;
+      const double x0 = col == 0 ? -R : x_0;
+      const double x1 = (n_cols == 1) & (col == last_col) ? R : x_1;
+      const double x2 = (n_cols == 2) & (col + 1 != last_col) ? x_2 : R;
+      const double y0 = row == 0 ? -R : y_0;
+      const double y1 = (n_rows == 1) & (row == last_row) ? R : y_1;
+      const double y2 = (n_rows == 2) & (row + 1 != last_row) ? y_2 : R;
+      const bool whole_x = (n_cols == 1) & (x0 <= -R) & (x1 >= R);
+      const bool cut_x = (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R);
+      const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
+      const bool cut_y = (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R);
+      const bool one = (whole_x & (whole_y | cut_y)) | (cut_x & whole_y);
+      const double first = row * nx + col;
+      fast[k] = one;
+      face[k] = cut_x ? x1 : cut_y ? y1 : R;
+      cell0[k] = one ? first : 0.0;
+      const double beyond = cut_x ? first + 1 : cut_y ? first + nx : first;
+      cell1[k] = one ? beyond : 0.0;
+    }
+  }
+  // (2b) Their slots (the rest zero on the first cell, as exact_weights writes them); every
+  // other particle through exact_weights.
   for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t i = i0 + k;
-    face[k] = radius[i];
-    one_face[k] = exact_weights(i, x[i], y[i], radius[i], {lo_x[k], hi_x[k], lo_y[k], hi_y[k], dx, dy},
-                                face[k]);
+    const std::size_t i = i0 + k, base = i * slots_;
+    if (fast[k]) {
+      const int c0 = static_cast<int>(cell0[k]);
+      for (std::size_t s = 0; s < slots_; ++s) {
+        cell_[base + s] = c0;
+        weight_[base + s] = 0.0;
+      }
+      cell_[base + 1] = static_cast<int>(cell1[k]);
+      used_[i] = 2;
+      one_face[k] = true;
+    } else {
+      face[k] = radius[i];
+      one_face[k] = exact_weights(i, x[i], y[i], radius[i], {lo_x[k], hi_x[k], lo_y[k], hi_y[k], dx, dy},
+                                  face[k]);
+    }
   }
   for (std::size_t k = 0; k < m; ++k) {
     // One face at distance a inside the sphere: V - S below it and S beyond, S = Q(a, -R) the
@@ -345,9 +398,9 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     // Per direction: the sphere lies in one column (row), or one face at distance x1 (y1)
     // inside it cuts it in two.
     const bool whole_x = (n_cols == 1) & (x0 <= -R) & (x1 >= R);
-    const bool cut_x = (n_cols == 2) & (x0 <= -R) & (x1 > -R) & (x1 < R) & (x2 >= R);
+    const bool cut_x = (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R);
     const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
-    const bool cut_y = (n_rows == 2) & (y0 <= -R) & (y1 > -R) & (y1 < R) & (y2 >= R);
+    const bool cut_y = (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R);
     const int col0 = cell_x(0), col1 = n_cols == 2 ? cell_x(1) : col0;
     const int row0 = j_lo * grid_.nx, row1 = n_rows == 2 ? row0 + grid_.nx : row0;
     if ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) {

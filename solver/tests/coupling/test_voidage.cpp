@@ -147,28 +147,26 @@ TEST_CASE("exact weights: solid volume conserved and continuous in position", "[
   CHECK(a.at_particle(0, ind) == Approx(0.5).margin(1e-4));  // centred on the face: half each
 }
 
-TEST_CASE("exact weights: the closed-form cases equal the inclusion-exclusion to the bit", "[voidage]") {
-  // CellWeights takes a sphere inside one cell, or cut by one face, in closed form; the general
-  // path (and sphere_box_volume) by inclusion-exclusion over quadrant volumes. Reference: each
-  // touched cell's sphere_box_volume, clipped at 0, normalised by their sum in column-major order,
-  // as the general path does. Interior particles of the paper's water grid, so every case occurs:
-  // inside one cell, cut by an x face, by a y face, by both.
-  const CellGrid grid{36, 100, 0.018, 0.08, 2e-4, false};
-  const double R = 1e-4, dx = grid.dx(), dy = grid.dy();
+namespace {
+
+// Particles whose weights differ from the reference in any bit, and those cut by a face. The
+// reference: each touched cell's sphere_box_volume, clipped at 0, normalised by their sum in
+// column-major order, as the general path does. At a wall the sphere's outer face is at -R or R
+// there, and sphere_box_volume is the same for any face beyond the sphere (a sphere never
+// crosses a wall), so the reference holds there too.
+struct WeightMismatches {
+  int mismatches = 0, cut = 0;
+};
+WeightMismatches exact_weight_mismatches(const CellGrid& grid, double R, const std::vector<double>& x,
+                                         const std::vector<double>& y) {
+  const double dx = grid.dx(), dy = grid.dy();
+  const std::size_t n = x.size();
   CellWeights w(grid, VoidageMethod::exact, R);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ux(2 * dx, grid.width - 2 * dx), uy(2 * dy, grid.height - 2 * dy);
-  const int n = 20000;
-  std::vector<double> x(n), y(n), r(n, R);
-  for (int i = 0; i < n; ++i) x[i] = ux(rng), y[i] = uy(rng);
-  // Exactly on faces and at face distance R too (the closed forms' boundaries).
-  x[0] = 5 * dx + R, y[0] = 7.5 * dy;
-  x[1] = 5 * dx - R, y[1] = 7 * dy + R;
-  x[2] = 5.5 * dx, y[2] = 7 * dy;
+  const std::vector<double> r(n, R);
   w.update(x, y, r);
   std::vector<double> ind(static_cast<std::size_t>(grid.cells()), 0.0);
-  int mismatches = 0, cut = 0;
-  for (int i = 0; i < n; ++i) {
+  WeightMismatches out;
+  for (std::size_t i = 0; i < n; ++i) {
     const int i0 = static_cast<int>(std::floor((x[i] - R) / dx)), i1 = static_cast<int>(std::floor((x[i] + R) / dx));
     const int j0 = static_cast<int>(std::floor((y[i] - R) / dy)), j1 = static_cast<int>(std::floor((y[i] + R) / dy));
     std::vector<double> v;
@@ -180,18 +178,69 @@ TEST_CASE("exact weights: the closed-form cases equal the inclusion-exclusion to
         v.push_back(vc);
         total += vc;
       }
-    cut += v.size() > 1;
+    out.cut += v.size() > 1;
     std::size_t k = 0;
     for (int ii = i0; ii <= i1; ++ii)
       for (int jj = j0; jj <= j1; ++jj, ++k) {
         const std::size_t c = static_cast<std::size_t>(jj * grid.nx + ii);
         ind[c] = 1.0;
-        mismatches += w.at_particle(static_cast<std::size_t>(i), ind) != v[k] * (1.0 / total);
+        out.mismatches += w.at_particle(i, ind) != v[k] * (1.0 / total);
         ind[c] = 0.0;
       }
   }
-  CHECK(cut > n / 2);  // the face cases are exercised (about 55 % of random positions)
-  CHECK(mismatches == 0);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("exact weights: the closed-form cases equal the inclusion-exclusion to the bit", "[voidage]") {
+  // CellWeights takes a sphere inside one cell, or cut by one face, in closed form (a branch-free
+  // pass over a block where the box has walls); the general path (and sphere_box_volume) by
+  // inclusion-exclusion over quadrant volumes. Interior particles of the paper's water grid, so
+  // every case occurs: inside one cell, cut by an x face, by a y face, by both.
+  const CellGrid grid{36, 100, 0.018, 0.08, 2e-4, false};
+  const double R = 1e-4, dx = grid.dx(), dy = grid.dy();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(2 * dx, grid.width - 2 * dx), uy(2 * dy, grid.height - 2 * dy);
+  const int n = 20000;
+  std::vector<double> x(n), y(n);
+  for (int i = 0; i < n; ++i) x[i] = ux(rng), y[i] = uy(rng);
+  // Exactly on faces and at face distance R too (the closed forms' boundaries).
+  x[0] = 5 * dx + R, y[0] = 7.5 * dy;
+  x[1] = 5 * dx - R, y[1] = 7 * dy + R;
+  x[2] = 5.5 * dx, y[2] = 7 * dy;
+  const auto m = exact_weight_mismatches(grid, R, x, y);
+  CHECK(m.cut > n / 2);  // the face cases are exercised (about 55 % of random positions)
+  CHECK(m.mismatches == 0);
+}
+
+TEST_CASE("exact weights at the walls: the closed-form cases equal the inclusion-exclusion to the bit",
+          "[voidage]") {
+  // Spheres in the wall cells (left, right, bottom, top, the corners), touching a wall or not:
+  // there the outer face of a cell is the sphere's own edge (the branch-free pass's wall rule).
+  // And a grid of 2 x 2 cells, where a cell is at two walls at once.
+  const double R = 1e-4;
+  for (const CellGrid grid : {CellGrid{36, 100, 0.018, 0.08, 2e-4, false}, CellGrid{2, 2, 1e-3, 1.6e-3, 2e-4, false}}) {
+    const double dx = grid.dx(), dy = grid.dy();
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> near_x(R, 1.5 * dx), near_y(R, 1.5 * dy);
+    std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, grid.height - R), pick(0, 1);
+    const int n = 8000;
+    std::vector<double> x(n), y(n);
+    for (int i = 0; i < n; ++i) {
+      x[i] = ux(rng), y[i] = uy(rng);
+      const double side = pick(rng);  // which wall(s) the sphere is near
+      if (side < 0.25 || side >= 0.75) x[i] = side < 0.25 ? near_x(rng) : grid.width - near_x(rng);
+      if (side >= 0.5) y[i] = side < 0.75 ? near_y(rng) : grid.height - near_y(rng);
+    }
+    // Touching a wall exactly, and a corner.
+    x[0] = R, y[0] = 0.5 * dy;
+    x[1] = grid.width - R, y[1] = R;
+    x[2] = R, y[2] = grid.height - R;
+    const auto m = exact_weight_mismatches(grid, R, x, y);
+    CHECK(m.cut > n / 4);
+    CHECK(m.mismatches == 0);
+  }
 }
 
 TEST_CASE("exact weights in a 1D column: spherical segments", "[voidage]") {
