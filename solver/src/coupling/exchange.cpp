@@ -66,16 +66,18 @@ class ClosureExchange final : public Exchange {
     std::copy(p.vx.begin() + std::ptrdiff_t(i0), p.vx.begin() + std::ptrdiff_t(i1), vx0_.begin() + std::ptrdiff_t(i0));
     std::copy(p.vy.begin() + std::ptrdiff_t(i0), p.vy.begin() + std::ptrdiff_t(i1), vy0_.begin() + std::ptrdiff_t(i0));
     std::copy(p.vz.begin() + std::ptrdiff_t(i0), p.vz.begin() + std::ptrdiff_t(i1), vz0_.begin() + std::ptrdiff_t(i0));
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t i = i0 + k;
-      const auto [eps_i, ux_i, uy_i] = w.at_particle<3>(i, {f.eps, f.ux, f.uy});
-      const double sx = ux_i - p.vx[i];
-      const double sy = uy_i - p.vy[i];
-      const double sz = -p.vz[i];  // the one-cell-deep fluid has no z velocity
-      const double U_s = eps_i * std::sqrt(sx * sx + sy * sy + sz * sz);  // superficial slip
-      eps_b[k] = eps_i;
-      Re_b[k] = rho_over_mu * (2.0 * p.radius[i]) * U_s;
-    }
+    w.with_uniform_slots([&](auto slots) {
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t i = i0 + k;
+        const auto [eps_i, ux_i, uy_i] = w.at_particle<3, slots>(i, {f.eps, f.ux, f.uy});
+        const double sx = ux_i - p.vx[i];
+        const double sy = uy_i - p.vy[i];
+        const double sz = -p.vz[i];  // the one-cell-deep fluid has no z velocity
+        const double U_s = eps_i * std::sqrt(sx * sx + sy * sy + sz * sz);  // superficial slip
+        eps_b[k] = eps_i;
+        Re_b[k] = rho_over_mu * (2.0 * p.radius[i]) * U_s;
+      }
+    });
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i0 + k;
       const double d_i = 2.0 * p.radius[i];
@@ -115,10 +117,11 @@ class ClosureExchange final : public Exchange {
                               const CellFields& f) const {
     ExchangeLedger L;
     L.min_relaxation_time = std::numeric_limits<double>::infinity();
+    w.with_uniform_slots([&](auto slots) {
     for (std::size_t i = i0; i < i1; ++i) {
       const double R = p.radius[i];
       const double V_p = 4.0 / 3.0 * pi * R * R * R;
-      const auto [ux_i, uy_i, dpdx_i, dpdy_i] = w.at_particle<4>(i, {f.ux, f.uy, f.dpdx, f.dpdy});
+      const auto [ux_i, uy_i, dpdx_i, dpdy_i] = w.at_particle<4, slots>(i, {f.ux, f.uy, f.dpdx, f.dpdy});
       const double Vdpdx = V_p * dpdx_i, Vdpdy = V_p * dpdy_i;
       p.fx_ext[i] = K_[i] * (ux_i - vx0_[i]) - Vdpdx;
       p.fy_ext[i] = K_[i] * (uy_i - vy0_[i]) - Vdpdy;
@@ -129,6 +132,7 @@ class ClosureExchange final : public Exchange {
       if (K_[i] > 0) L.min_relaxation_time = std::min(L.min_relaxation_time, p.mass[i] / K_[i]);
       L.max_Re = std::max(L.max_Re, Re_[i]);
     }
+    });
     return L;
   }
 

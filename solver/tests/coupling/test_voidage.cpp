@@ -449,3 +449,46 @@ TEST_CASE("spread_all: the serial spread's bits on any thread count and particle
   }
   fluidbed::parallel::set_max_threads(0);
 }
+
+TEST_CASE("sums with the slot count fixed at compile time: the run-time loop's bits", "[voidage]") {
+  // with_uniform_slots picks at_particle<N, S> and spread_where<N, S> with S the slots every
+  // particle sums over; they must give the generic loop's bits (S = 0). The paper's water grid
+  // (exact: 2 x 2 slots), a column of cells (exact: 1 x 2), the kernel's hat (4), and spheres
+  // wider than a cell (exact: 4 x 3 slots, more than are summed whole: S = 0).
+  struct Case {
+    CellGrid grid;
+    VoidageMethod method;
+    double R;
+    std::size_t slots;
+  };
+  const std::vector<Case> cases{{{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::exact, 1e-4, 4},
+                                {{1, 40, 0.002, 0.03, 2e-4, false}, VoidageMethod::exact, 1e-4, 2},
+                                {{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::kernel, 1e-4, 4},
+                                {{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::exact, 6e-4, 0}};
+  for (const auto& [grid, method, R, slots] : cases) {
+    CellWeights w(grid, method, R);
+    const std::size_t n = 3000, cells = static_cast<std::size_t>(grid.cells());
+    std::mt19937_64 rng(21);
+    std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, grid.height - R), uf(-1.0, 1.0);
+    std::vector<double> x(n), y(n), r(n, R), f1(cells), f2(cells);
+    for (std::size_t i = 0; i < n; ++i) x[i] = ux(rng), y[i] = uy(rng);
+    for (std::size_t c = 0; c < cells; ++c) f1[c] = uf(rng), f2[c] = uf(rng);
+    w.update(x, y, r);
+    CHECK(w.uniform_slots_in_sums() == slots);
+    std::size_t differ = 0, picked = 0;
+    std::vector<double> generic(cells, 0.0), fixed(cells, 0.0);
+    w.with_uniform_slots([&](auto s) {
+      picked = s;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::array<std::span<const double>, 2> fields{f1, f2};
+        differ += w.at_particle<2, s>(i, fields) != w.at_particle<2>(i, fields);
+        const std::array<double, 1> value{uf(rng)};
+        w.spread_where<1, s>(i, value, {std::span<double>(fixed)}, [](int) { return true; });
+        w.spread_where<1>(i, value, {std::span<double>(generic)}, [](int) { return true; });
+      }
+    });
+    CHECK(picked == slots);
+    for (std::size_t c = 0; c < cells; ++c) differ += fixed[c] != generic[c];
+    CHECK(differ == 0);
+  }
+}

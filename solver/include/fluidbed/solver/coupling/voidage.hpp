@@ -27,6 +27,7 @@
 #include <span>
 #include <string_view>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace fluidbed::coupling {
@@ -79,13 +80,15 @@ class CellWeights {
   }
 
   /// at_particle of several cell fields in one pass over the particle's slots (the same sums,
-  /// term by term, as one at_particle per field): out[f] = sum_c w_ic fields[f]_c.
-  template <std::size_t N>
+  /// term by term, as one at_particle per field): out[f] = sum_c w_ic fields[f]_c. Slots > 0:
+  /// the sums' slot count fixed at compile time, which must be uniform_slots_in_sums() (see
+  /// with_uniform_slots); 0: read per particle.
+  template <std::size_t N, std::size_t Slots = 0>
   std::array<double, N> at_particle(std::size_t i,
                                     const std::array<std::span<const double>, N>& fields) const {
     std::array<double, N> out{};
     const std::size_t base = i * slots_;
-    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
+    for (std::size_t k = 0, n = Slots > 0 ? Slots : slots_in_sums(i); k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       for (std::size_t f = 0; f < N; ++f) out[f] += w * fields[f][c];
@@ -118,13 +121,15 @@ class CellWeights {
     const bool one_range = ranges() == 1;
     for_ranges(
         [&](int r, std::size_t i0, std::size_t i1) {
-          if (one_range) {  // no cell is deferred: the serial spread itself
-            for (std::size_t i = i0; i < i1; ++i) spread<N>(i, values(i), fields);
-            return;
-          }
-          // the slots on an earlier range's cell are deferred
-          const auto owned = [&](int c) { return owner_[static_cast<std::size_t>(c)] == r; };
-          for (std::size_t i = i0; i < i1; ++i) spread_where(i, values(i), fields, owned);
+          with_uniform_slots([&](auto slots) {
+            if (one_range) {  // no cell is deferred: the serial spread itself
+              for (std::size_t i = i0; i < i1; ++i) spread_where<N, slots>(i, values(i), fields, [](int) { return true; });
+              return;
+            }
+            // the slots on an earlier range's cell are deferred
+            const auto owned = [&](int c) { return owner_[static_cast<std::size_t>(c)] == r; };
+            for (std::size_t i = i0; i < i1; ++i) spread_where<N, slots>(i, values(i), fields, owned);
+          });
         },
         [&] {
           for (const auto& slots : deferred_)
@@ -153,14 +158,14 @@ class CellWeights {
                   const std::function<void()>& after = {}) const;
 
   /// spread() of the used slots whose cell c has where(c): a fixed trip count where the slots
-  /// are few, the others adding into a sink.
-  template <std::size_t N, class Where>
+  /// are few, the others adding into a sink. Slots: as at_particle's.
+  template <std::size_t N, std::size_t Slots = 0, class Where>
   void spread_where(std::size_t i, const std::array<double, N>& values,
                     const std::array<std::span<double>, N>& fields, const Where& where) const {
     const std::size_t base = i * slots_;
     const std::size_t used = used_[i];
     std::array<double, N> sink{};
-    for (std::size_t k = 0, n = slots_in_sums(i); k < n; ++k) {
+    for (std::size_t k = 0, n = Slots > 0 ? Slots : slots_in_sums(i); k < n; ++k) {
       const double w = weight_[base + k];
       const int c = cell_[base + k];
       const bool real = k < used && where(c);
@@ -177,6 +182,20 @@ class CellWeights {
   /// weights) or cell 0 (the kernel): a sum that starts at +0 is never -0, so adding +-0
   /// changes no bit.
   std::size_t slots_in_sums(std::size_t i) const { return all_slots_in_sums_ ? slots_ : used_[i]; }
+  /// slots_in_sums(i) where it is the same for every particle, else 0.
+  std::size_t uniform_slots_in_sums() const { return all_slots_in_sums_ ? slots_ : 0; }
+  /// f(std::integral_constant<std::size_t, S>{}) with S = uniform_slots_in_sums() where that is
+  /// one of the common counts (2: a column of cells; 4: a 2 x 2 span, the kernel's hat), else
+  /// S = 0: a pass over particles then takes at_particle<N, S> with a loop the compiler unrolls
+  /// (the same additions in the same order: the same bits).
+  template <class F>
+  decltype(auto) with_uniform_slots(F&& f) const {
+    switch (uniform_slots_in_sums()) {
+      case 2: return f(std::integral_constant<std::size_t, 2>{});
+      case 4: return f(std::integral_constant<std::size_t, 4>{});
+      default: return f(std::integral_constant<std::size_t, 0>{});
+    }
+  }
 
   const CellGrid& grid() const { return grid_; }
   VoidageMethod method() const { return method_; }
