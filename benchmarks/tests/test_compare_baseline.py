@@ -144,8 +144,8 @@ def case_json_regressions():
 def case_scatter():
     """The scatter column: the relative stdev of each benchmark's repetitions, combined in
     quadrature for the two runs, computed here independently from the stored baseline (5
-    repetitions per benchmark) compared with itself (reference: the definition in
-    compare_baseline.py, NOISE_FACTOR 2)."""
+    repetitions per benchmark, bm_machine's included) compared with itself (reference: the
+    definition in compare_baseline.py, NOISE_FACTOR 2)."""
     import math
     import statistics
     base = os.path.join(os.path.dirname(HERE), "baseline")
@@ -155,11 +155,17 @@ def case_scatter():
                            capture_output=True, text=True)
         check(p.returncode == 0, f"baseline vs itself: exit {p.returncode}", p.stdout, p.stderr)
         doc = json.load(open(out))
+    # every bm_*.json of the baseline; the metric: ns_per_particle_step where a benchmark has
+    # it, else real_time (a relative scatter, so its unit does not matter)
     samples = {}
-    for f in ("bm_dem_step.json", "bm_coupled.json"):
+    for f in sorted(os.listdir(base)):
+        if not (f.startswith("bm_") and f.endswith(".json")):
+            continue
         for b in json.load(open(os.path.join(base, f)))["benchmarks"]:
-            if b.get("run_type", "iteration") == "iteration" and "ns_per_particle_step" in b:
-                samples.setdefault(b["name"], []).append(float(b["ns_per_particle_step"]))
+            if b.get("run_type", "iteration") != "iteration":
+                continue
+            metric = "ns_per_particle_step" if "ns_per_particle_step" in b else "real_time"
+            samples.setdefault(b["name"], []).append(float(b[metric]))
     rows = rows_by_name(doc)
     check(set(rows) == set(samples), "scatter: every benchmark compared", sorted(rows))
     for name, v in samples.items():

@@ -258,6 +258,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   } else {
     const double last_col = grid_.nx - 1, last_row = grid_.ny - 1, nx = grid_.nx;
     const double max_cols = span_x_, max_rows = span_y_;
+    const double reach_x = 2.0 * grid_.width, reach_y = 2.0 * grid_.height;
     for (std::size_t k = 0; k < m; ++k) {
       const double xi = x[i0 + k], yi = y[i0 + k], R = radius[i0 + k];
       const double col = std::max(0.0, lo_x[k]), row = std::max(0.0, lo_y[k]);
@@ -276,7 +277,10 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
       const bool cut_x = (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R);
       const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
       const bool cut_y = (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R);
-      const bool one = (whole_x & (whole_y | cut_y)) | (cut_x & whole_y);
+      // A sphere within twice the box's size of its origin: a non-finite position or radius
+      // (or one whose floors overflow an int in exact_weights) goes there.
+      const bool near = (std::abs(xi) + R < reach_x) & (std::abs(yi) + R < reach_y);
+      const bool one = ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) & near;
       const double first = row * nx + col;
       fast[k] = one;
       face[k] = cut_x ? x1 : cut_y ? y1 : R;

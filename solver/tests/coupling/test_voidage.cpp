@@ -151,9 +151,10 @@ namespace {
 
 // Particles whose weights differ from the reference in any bit, and those cut by a face. The
 // reference: each touched cell's sphere_box_volume, clipped at 0, normalised by their sum in
-// column-major order, as the general path does. At a wall the sphere's outer face is at -R or R
-// there, and sphere_box_volume is the same for any face beyond the sphere (a sphere never
-// crosses a wall), so the reference holds there too.
+// column-major order, as the general path does. The cells are those inside the grid, and a wall
+// cell's outer face is at the sphere's edge (-R or R), so a sphere that overlaps a wall (as
+// soft spheres do) is whole in the wall's cells. A periodic x has no wall in x (the particles
+// given must then not cross x = 0 or x = W).
 struct WeightMismatches {
   int mismatches = 0, cut = 0;
 };
@@ -166,15 +167,21 @@ WeightMismatches exact_weight_mismatches(const CellGrid& grid, double R, const s
   w.update(x, y, r);
   std::vector<double> ind(static_cast<std::size_t>(grid.cells()), 0.0);
   WeightMismatches out;
+  const bool x_walls = !grid.periodic_x;
   for (std::size_t i = 0; i < n; ++i) {
-    const int i0 = static_cast<int>(std::floor((x[i] - R) / dx)), i1 = static_cast<int>(std::floor((x[i] + R) / dx));
-    const int j0 = static_cast<int>(std::floor((y[i] - R) / dy)), j1 = static_cast<int>(std::floor((y[i] + R) / dy));
+    int i0 = static_cast<int>(std::floor((x[i] - R) / dx)), i1 = static_cast<int>(std::floor((x[i] + R) / dx));
+    const int j0 = std::max(0, static_cast<int>(std::floor((y[i] - R) / dy)));
+    const int j1 = std::min(grid.ny - 1, static_cast<int>(std::floor((y[i] + R) / dy)));
+    if (x_walls) i0 = std::max(0, i0), i1 = std::min(grid.nx - 1, i1);
+    const auto x_lo = [&](int ii) { return x_walls && ii == 0 ? -R : ii * dx - x[i]; };
+    const auto x_hi = [&](int ii) { return x_walls && ii == grid.nx - 1 ? R : (ii + 1) * dx - x[i]; };
+    const auto y_lo = [&](int jj) { return jj == 0 ? -R : jj * dy - y[i]; };
+    const auto y_hi = [&](int jj) { return jj == grid.ny - 1 ? R : (jj + 1) * dy - y[i]; };
     std::vector<double> v;
     double total = 0.0;
     for (int ii = i0; ii <= i1; ++ii)
       for (int jj = j0; jj <= j1; ++jj) {
-        const double vc = std::max(0.0, sphere_box_volume(R, ii * dx - x[i], (ii + 1) * dx - x[i],
-                                                          jj * dy - y[i], (jj + 1) * dy - y[i]));
+        const double vc = std::max(0.0, sphere_box_volume(R, x_lo(ii), x_hi(ii), y_lo(jj), y_hi(jj)));
         v.push_back(vc);
         total += vc;
       }
@@ -212,18 +219,25 @@ TEST_CASE("exact weights: the closed-form cases equal the inclusion-exclusion to
   const auto m = exact_weight_mismatches(grid, R, x, y);
   CHECK(m.cut > n / 2);  // the face cases are exercised (about 55 % of random positions)
   CHECK(m.mismatches == 0);
+  // A periodic x takes exact_weights' own closed forms (the branch-free pass is for walls).
+  CellGrid periodic = grid;
+  periodic.periodic_x = true;
+  const auto mp = exact_weight_mismatches(periodic, R, x, y);
+  CHECK(mp.cut > n / 2);
+  CHECK(mp.mismatches == 0);
 }
 
 TEST_CASE("exact weights at the walls: the closed-form cases equal the inclusion-exclusion to the bit",
           "[voidage]") {
-  // Spheres in the wall cells (left, right, bottom, top, the corners), touching a wall or not:
-  // there the outer face of a cell is the sphere's own edge (the branch-free pass's wall rule).
-  // And a grid of 2 x 2 cells, where a cell is at two walls at once.
+  // Spheres in the wall cells (left, right, bottom, top, the corners), overlapping a wall by up
+  // to R/2 (soft spheres against a wall), touching it, or clear of it: there the outer face of a
+  // cell is the sphere's own edge (the branch-free pass's wall rule) and the cells are clamped
+  // into the grid. And a grid of 2 x 2 cells, where a cell is at two walls at once.
   const double R = 1e-4;
   for (const CellGrid grid : {CellGrid{36, 100, 0.018, 0.08, 2e-4, false}, CellGrid{2, 2, 1e-3, 1.6e-3, 2e-4, false}}) {
     const double dx = grid.dx(), dy = grid.dy();
     std::mt19937_64 rng(12);
-    std::uniform_real_distribution<double> near_x(R, 1.5 * dx), near_y(R, 1.5 * dy);
+    std::uniform_real_distribution<double> near_x(0.5 * R, 1.5 * dx), near_y(0.5 * R, 1.5 * dy);
     std::uniform_real_distribution<double> ux(R, grid.width - R), uy(R, grid.height - R), pick(0, 1);
     const int n = 8000;
     std::vector<double> x(n), y(n);
@@ -233,10 +247,11 @@ TEST_CASE("exact weights at the walls: the closed-form cases equal the inclusion
       if (side < 0.25 || side >= 0.75) x[i] = side < 0.25 ? near_x(rng) : grid.width - near_x(rng);
       if (side >= 0.5) y[i] = side < 0.75 ? near_y(rng) : grid.height - near_y(rng);
     }
-    // Touching a wall exactly, and a corner.
+    // Touching a wall exactly, and a corner; overlapping the bottom wall in its first cell.
     x[0] = R, y[0] = 0.5 * dy;
     x[1] = grid.width - R, y[1] = R;
     x[2] = R, y[2] = grid.height - R;
+    x[3] = 0.5 * dx, y[3] = 0.9 * R;
     const auto m = exact_weight_mismatches(grid, R, x, y);
     CHECK(m.cut > n / 4);
     CHECK(m.mismatches == 0);
@@ -453,8 +468,9 @@ TEST_CASE("spread_all: the serial spread's bits on any thread count and particle
 TEST_CASE("sums with the slot count fixed at compile time: the run-time loop's bits", "[voidage]") {
   // with_uniform_slots picks at_particle<N, S> and spread_where<N, S> with S the slots every
   // particle sums over; they must give the generic loop's bits (S = 0). The paper's water grid
-  // (exact: 2 x 2 slots), a column of cells (exact: 1 x 2), the kernel's hat (4), and spheres
-  // wider than a cell (exact: 4 x 3 slots, more than are summed whole: S = 0).
+  // (exact: 2 x 2 slots), a column of cells (exact: 1 x 2), the kernel's hat (4), spheres wider
+  // than a cell (exact: 4 x 3 slots, more than are summed whole: S = 0), and a column of cells
+  // lower than a sphere (1 x 3: every slot summed, at run time, S = 0).
   struct Case {
     CellGrid grid;
     VoidageMethod method;
@@ -464,7 +480,8 @@ TEST_CASE("sums with the slot count fixed at compile time: the run-time loop's b
   const std::vector<Case> cases{{{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::exact, 1e-4, 4},
                                 {{1, 40, 0.002, 0.03, 2e-4, false}, VoidageMethod::exact, 1e-4, 2},
                                 {{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::kernel, 1e-4, 4},
-                                {{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::exact, 6e-4, 0}};
+                                {{36, 100, 0.018, 0.08, 2e-4, false}, VoidageMethod::exact, 6e-4, 0},
+                                {{1, 200, 0.002, 0.03, 2e-4, false}, VoidageMethod::exact, 1e-4, 3}};
   for (const auto& [grid, method, R, slots] : cases) {
     CellWeights w(grid, method, R);
     const std::size_t n = 3000, cells = static_cast<std::size_t>(grid.cells());
@@ -475,6 +492,7 @@ TEST_CASE("sums with the slot count fixed at compile time: the run-time loop's b
     for (std::size_t c = 0; c < cells; ++c) f1[c] = uf(rng), f2[c] = uf(rng);
     w.update(x, y, r);
     CHECK(w.uniform_slots_in_sums() == slots);
+    const std::size_t expect_picked = slots == 2 || slots == 4 ? slots : 0;  // 3: the run-time loop
     std::size_t differ = 0, picked = 0;
     std::vector<double> generic(cells, 0.0), fixed(cells, 0.0);
     w.with_uniform_slots([&](auto s) {
@@ -487,7 +505,7 @@ TEST_CASE("sums with the slot count fixed at compile time: the run-time loop's b
         w.spread_where<1>(i, value, {std::span<double>(generic)}, [](int) { return true; });
       }
     });
-    CHECK(picked == slots);
+    CHECK(picked == expect_picked);
     for (std::size_t c = 0; c < cells; ++c) differ += fixed[c] != generic[c];
     CHECK(differ == 0);
   }
