@@ -96,6 +96,34 @@ double sphere_quadrant_volume(double R, double a, double b) {
 
 namespace {
 
+// How the faces of a sphere's cells (at most 2 x 2 of them) cut it, per direction: the sphere
+// lies in one column (row), or one face at distance x1 (y1) inside it cuts it in two. x0..x2,
+// y0..y2: the faces relative to the centre (x2 = R for one column, y2 = R for one row). The
+// exact weights' closed forms and weights_block's branch-free pass both read it (Count: int or
+// a double holding one), so both take the same cases.
+// The flags are ints (0 or 1) and |x1| < R is -R < x1 < R in one test: with bool members, or
+// the two comparisons, GCC 12 leaves weights_block's pass unvectorised (control flow).
+struct FaceCuts {
+  int whole_x, cut_x, whole_y, cut_y;
+  /// One face inside the sphere, or none.
+  [[gnu::always_inline]] bool one_face() const {
+    return ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) != 0;
+  }
+  /// That face's distance from the centre (R: none).
+  [[gnu::always_inline]] double face(double x1, double y1, double R) const {
+    return cut_x ? x1 : cut_y ? y1 : R;
+  }
+};
+template <class Count>
+[[gnu::always_inline]] inline FaceCuts face_cuts(double R, Count n_cols, Count n_rows, double x0,
+                                                 double x1, double x2, double y0, double y1,
+                                                 double y2) {
+  return {(n_cols == 1) & (x0 <= -R) & (x1 >= R),
+          (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R),
+          (n_rows == 1) & (y0 <= -R) & (y1 >= R),
+          (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R)};
+}
+
 // sphere_quadrant_volume with its cheap cases inline (a face beyond the sphere: zero or a
 // segment), the same branches in the same order, so the same bits; the weights of a sphere
 // inside one cell, or cut by one face, never call the closed form.
@@ -249,8 +277,7 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
   }
   // (2a) The commonest cases without a branch, vectorised: a sphere inside one cell, or cut by
   // one face only, in a grid with walls (exact_weights' first branch, the same values: same
-  // bits). Cell indices are exact small integers in doubles here; |x1| < R is -R < x1 < R in
-  // one test (GCC 12 leaves the loop unvectorised with the two comparisons).
+  // bits). Cell indices are exact small integers in doubles here.
   std::array<double, weights_block_size> cell0, cell1;
   std::array<std::uint8_t, weights_block_size> fast;
   if (grid_.periodic_x) {
@@ -273,19 +300,16 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
       const double y0 = row == 0 ? -R : y_0;
       const double y1 = (n_rows == 1) & (row == last_row) ? R : y_1;
       const double y2 = (n_rows == 2) & (row + 1 != last_row) ? y_2 : R;
-      const bool whole_x = (n_cols == 1) & (x0 <= -R) & (x1 >= R);
-      const bool cut_x = (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R);
-      const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
-      const bool cut_y = (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R);
+      const FaceCuts cuts = face_cuts(R, n_cols, n_rows, x0, x1, x2, y0, y1, y2);
       // A sphere within twice the box's size of its origin: a non-finite position or radius
       // (or one whose floors overflow an int in exact_weights) goes there.
       const bool near = (std::abs(xi) + R < reach_x) & (std::abs(yi) + R < reach_y);
-      const bool one = ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) & near;
+      const bool one = cuts.one_face() & near;
       const double first = row * nx + col;
       fast[k] = one;
-      face[k] = cut_x ? x1 : cut_y ? y1 : R;
+      face[k] = cuts.face(x1, y1, R);
       cell0[k] = one ? first : 0.0;
-      const double beyond = cut_x ? first + 1 : cut_y ? first + nx : first;
+      const double beyond = cuts.cut_x ? first + 1 : cuts.cut_y ? first + nx : first;
       cell1[k] = one ? beyond : 0.0;
     }
   }
@@ -399,25 +423,20 @@ FLUIDBED_CLONES void CellWeights::weights_block(std::size_t i0, std::size_t i1,
     const double x0 = x_face(0), x1 = x_face(1), y0 = y_face(0), y1 = y_face(1);
     const double x2 = n_cols == 2 ? x_face(2) : R, y2 = n_rows == 2 ? y_face(2) : R;
     const double V = segment_above(R, -R);  // Q(a <= -R, b <= -R): the whole sphere
-    // Per direction: the sphere lies in one column (row), or one face at distance x1 (y1)
-    // inside it cuts it in two.
-    const bool whole_x = (n_cols == 1) & (x0 <= -R) & (x1 >= R);
-    const bool cut_x = (n_cols == 2) & (x0 <= -R) & (std::abs(x1) < R) & (x2 >= R);
-    const bool whole_y = (n_rows == 1) & (y0 <= -R) & (y1 >= R);
-    const bool cut_y = (n_rows == 2) & (y0 <= -R) & (std::abs(y1) < R) & (y2 >= R);
+    const FaceCuts cuts = face_cuts(R, n_cols, n_rows, x0, x1, x2, y0, y1, y2);
     const int col0 = cell_x(0), col1 = n_cols == 2 ? cell_x(1) : col0;
     const int row0 = j_lo * grid_.nx, row1 = n_rows == 2 ? row0 + grid_.nx : row0;
-    if ((whole_x & (whole_y | cut_y)) | (cut_x & whole_y)) {
+    if (cuts.one_face()) {
       // One face inside the sphere, or none: the cells (the general path's c-major order: the
       // first cell, then the one beyond the face) and the face's distance; weights_block
       // computes the weights.
-      face = cut_x ? x1 : cut_y ? y1 : R;
+      face = cuts.face(x1, y1, R);
       cell_[base] = row0 + col0;
-      cell_[base + 1] = cut_x ? row0 + col1 : row1 + col0;
+      cell_[base + 1] = cuts.cut_x ? row0 + col1 : row1 + col0;
       used_[i] = 2;
       return true;
     }
-    if (cut_x & cut_y) {
+    if (cuts.cut_x & cuts.cut_y) {
       // Faces x1, y1 inside the sphere: the quadrant volumes at the 3 x 3 face corners are V,
       // S_x = Q(x1, -R), S_y = Q(-R, y1), Q = Q(x1, y1) and zeros, so the general path's
       // inclusion-exclusion q(c, r) - q(c+1, r) - q(c, r+1) + q(c+1, r+1) reads as below.
