@@ -36,7 +36,8 @@ set_source_files_properties(src/scene.cpp PROPERTIES
 # Coupling unit tests: voidage weights, inlet schedule, exchange ledger.
 if(BUILD_TESTING)
   add_executable(coupling_tests tests/coupling/main.cpp tests/coupling/test_voidage.cpp
-                                tests/coupling/test_exchange.cpp tests/coupling/test_closure_clones.cpp)
+                                tests/coupling/test_exchange.cpp tests/coupling/test_closure_clones.cpp
+                                tests/coupling/test_coupling_stability.cpp)
   target_link_libraries(coupling_tests PRIVATE fluidbed_solver Catch2::Catch2)
   # The clone test compiles the closure loop per instruction set as the solver does: -O3 (so the
   # AVX-512 and AVX2 loops vectorise) and no fused multiply-add.
