@@ -183,8 +183,11 @@ std::vector<Param> build_table() {
               "DEM steps per fluid step; 0: automatic, starting at coupling.relaxation_fraction "
               "times the particle relaxation time at the packed voidage, at most 0.9 x the "
               "fluid's clear-fluid explicit limit (convection at the top inlet velocity, viscous "
-              "diffusion), then at every fluid step at most 0.8 x the dt where the last step's "
-              "explicit number reaches 1 and at most the smallest particle relaxation time"),
+              "diffusion) and at most 0.5 x the coupling's stability limit min_i a*(eps_i) m_i/K'_i "
+              "of the packed bed in the initial flow, then at every fluid step at most 0.8 x the "
+              "dt where the last step's explicit number reaches 1 and at most 0.5 x the "
+              "stability limit of the last step (coupling_stability.hpp: the pressure's response "
+              "to the solid flux and the displaced fluid's inertia, lagged one fluid step)"),
       number(FIELD(coupling, relaxation_fraction), "-", 0.2, 0, 1,
              "dt_cfd as a fraction of the particle relaxation time (automatic interval)", false,
              true),

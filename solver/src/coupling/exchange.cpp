@@ -22,7 +22,8 @@ using theory::pi;
 template <class Closure>
 class ClosureExchange final : public Exchange {
  public:
-  ClosureExchange(Closure c, const theory::Material& m) : closure_(std::move(c)), m_(m) {}
+  ClosureExchange(Closure c, const theory::Material& m)
+      : closure_(std::move(c)), m_(m), limit_table_(m.rho_f / m.rho_p) {}
 
   void coefficients(const dem::Particles& p, const CellWeights& w, const CellFields& f,
                     ExchangeSources& s) override {
@@ -34,6 +35,8 @@ class ClosureExchange final : public Exchange {
     vy0_.resize(n);
     vz0_.resize(n);
     Re_.resize(n);
+    eps_.resize(n);
+    limit_.resize(n);
     // Blocks of particles: the gather of the cell fields, then the closure over the block in a
     // loop of its own, which vectorises where the closure is branch-free (Di Felice on det_math).
     // Each particle's K depends on it alone: neither blocks nor threads change a bit.
@@ -60,7 +63,7 @@ class ClosureExchange final : public Exchange {
                                           const CellWeights& w, const CellFields& f) {
     const double rho_over_mu = m_.rho_f / m_.mu;
     const double stokes = 3.0 * pi * m_.mu;
-    std::array<double, block> eps_b, Re_b;
+    std::array<double, block> eps_b, Re_b, F_b;
     const std::size_t m = i1 - i0;
     // v^n, held for the forces after the fluid step (copied here, by the thread that reads it)
     std::copy(p.vx.begin() + std::ptrdiff_t(i0), p.vx.begin() + std::ptrdiff_t(i1), vx0_.begin() + std::ptrdiff_t(i0));
@@ -82,7 +85,18 @@ class ClosureExchange final : public Exchange {
       const std::size_t i = i0 + k;
       const double d_i = 2.0 * p.radius[i];
       Re_[i] = Re_b[k];
-      K_[i] = stokes * d_i * closure_.F(eps_b[k], Re_b[k]) * eps_b[k];  // Eq. (2): f_d = K (u - v)
+      eps_[i] = eps_b[k];
+      F_b[k] = closure_.F(eps_b[k], Re_b[k]);
+      K_[i] = stokes * d_i * F_b[k] * eps_b[k];  // Eq. (2): f_d = K (u - v)
+    }
+    // The coupling's stability limit a*(eps_i) m_i / K'_i, K' = K (1 + dlnF/dlnRe) (a forward
+    // difference in Re; 0 at Re = 0, where F is flat). Only the interval reads it.
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i0 + k;
+      const double F1 = closure_.F(eps_b[k], Re_b[k] * (1.0 + re_step));
+      const double stiffening = 1.0 + std::max(0.0, (F1 - F_b[k]) / (F_b[k] * re_step));
+      limit_[i] = K_[i] > 0 ? limit_table_(eps_b[k]) * p.mass[i] / (K_[i] * stiffening)
+                            : std::numeric_limits<double>::infinity();
     }
   }
 
@@ -102,12 +116,15 @@ class ClosureExchange final : public Exchange {
     });
     ExchangeLedger L;
     L.min_relaxation_time = std::numeric_limits<double>::infinity();
+    L.min_coupling_limit = std::numeric_limits<double>::infinity();
     for (const ExchangeLedger& B : block_ledger_) {
       L.drag_on_particles_x += B.drag_on_particles_x;
       L.drag_on_particles_y += B.drag_on_particles_y;
       L.pressure_on_particles_y += B.pressure_on_particles_y;
       L.min_relaxation_time = std::min(L.min_relaxation_time, B.min_relaxation_time);
+      L.min_coupling_limit = std::min(L.min_coupling_limit, B.min_coupling_limit);
       L.max_Re = std::max(L.max_Re, B.max_Re);
+      L.min_eps = std::min(L.min_eps, B.min_eps);
     }
     return L;
   }
@@ -117,20 +134,33 @@ class ClosureExchange final : public Exchange {
                               const CellFields& f) const {
     ExchangeLedger L;
     L.min_relaxation_time = std::numeric_limits<double>::infinity();
+    L.min_coupling_limit = std::numeric_limits<double>::infinity();
     w.with_uniform_slots([&](auto slots) {
     for (std::size_t i = i0; i < i1; ++i) {
       const double R = p.radius[i];
       const double V_p = 4.0 / 3.0 * pi * R * R * R;
       const auto [ux_i, uy_i, dpdx_i, dpdy_i] = w.at_particle<4, slots>(i, {f.ux, f.uy, f.dpdx, f.dpdy});
       const double Vdpdx = V_p * dpdx_i, Vdpdy = V_p * dpdy_i;
-      p.fx_ext[i] = K_[i] * (ux_i - vx0_[i]) - Vdpdx;
-      p.fy_ext[i] = K_[i] * (uy_i - vy0_[i]) - Vdpdy;
-      p.fz_ext[i] = -K_[i] * vz0_[i];
+      const double fx = K_[i] * (ux_i - vx0_[i]) - Vdpdx;
+      const double fy = K_[i] * (uy_i - vy0_[i]) - Vdpdy;
+      const double fz = -K_[i] * vz0_[i];
+      // The DEM's next step starts with a half kick by p.f, its last evaluation, which holds
+      // the old external force: the change goes in too, so that the new force acts over the
+      // whole interval (a stale half kick lags it by dt_dem / 2, which at one DEM step per
+      // fluid step destabilises beds of density ratio below about 1.3; coupling_stability.hpp).
+      p.fx[i] += fx - p.fx_ext[i];
+      p.fy[i] += fy - p.fy_ext[i];
+      p.fz[i] += fz - p.fz_ext[i];
+      p.fx_ext[i] = fx;
+      p.fy_ext[i] = fy;
+      p.fz_ext[i] = fz;
       L.drag_on_particles_x += p.fx_ext[i] + Vdpdx;
       L.drag_on_particles_y += p.fy_ext[i] + Vdpdy;
       L.pressure_on_particles_y -= Vdpdy;
       if (K_[i] > 0) L.min_relaxation_time = std::min(L.min_relaxation_time, p.mass[i] / K_[i]);
+      L.min_coupling_limit = std::min(L.min_coupling_limit, limit_[i]);
       L.max_Re = std::max(L.max_Re, Re_[i]);
+      L.min_eps = std::min(L.min_eps, eps_[i]);
     }
     });
     return L;
@@ -139,6 +169,19 @@ class ClosureExchange final : public Exchange {
   double relaxation_time(double eps, double Re) const override {
     const double m_p = m_.rho_p * m_.volume();
     return m_p / (3.0 * pi * m_.mu * m_.d * closure_.F(eps, Re) * eps);
+  }
+
+  double coupling_limit(double eps, double Re) const override {
+    const double F0 = closure_.F(eps, Re);
+    const double F1 = closure_.F(eps, Re * (1.0 + re_step));
+    const double stiffening = 1.0 + std::max(0.0, (F1 - F0) / (F0 * re_step));
+    return limit_table_(eps) * relaxation_time(eps, Re) / stiffening;
+  }
+
+  double min_coupling_limit() const override {
+    double least = std::numeric_limits<double>::infinity();
+    for (double t : limit_) least = std::min(least, t);
+    return least;
   }
 
  private:
@@ -151,9 +194,12 @@ class ClosureExchange final : public Exchange {
   }
 
   static constexpr std::size_t block = 256;
+  /// Relative step of Re in the forward difference of dlnF/dlnRe [-].
+  static constexpr double re_step = 1e-3;
   Closure closure_;
   theory::Material m_;
-  std::vector<double> K_, vx0_, vy0_, vz0_, Re_;
+  CouplingLimitTable limit_table_;  // a*(eps) at this material's rho_f / rho_p
+  std::vector<double> K_, vx0_, vy0_, vz0_, Re_, eps_, limit_;
   std::vector<ExchangeLedger> block_ledger_;  // the ledger of each block of particles
 };
 

@@ -8,6 +8,8 @@
 #include "fluidbed/theory/drag.hpp"
 #include "fluidbed/theory/range_error.hpp"
 
+#include "run_limits.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -27,6 +29,8 @@
 
 namespace fluidbed {
 
+using namespace run_limits;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -45,21 +49,8 @@ constexpr int max_auto_interval = 1000;
 /// (1.69 single) and runs at 2.2e-6 s (0.68 single), and a 60-layer column blew up at 5e-6 s
 /// (1.03 single). So the bed's limit lies near 1.9 / 1.8 of the single contact's.
 constexpr double multi_contact_factor = 1.8;
-/// A linear relaxation dv/dt = (u - v)/tau held explicit over dt has the amplification
-/// |1 - dt/tau|: it diverges beyond dt = 2 tau [-].
-constexpr double explicit_drag_limit = 2.0;
 /// The automatic coupling interval keeps dt_cfd at this fraction of the fluid's explicit limit.
 constexpr double fluid_stability_safety = 0.9;
-/// During a run, the automatic interval keeps the next dt_cfd at this fraction of the dt at
-/// which the last fluid step's explicit number would have reached 1. The margin covers the
-/// change of the state over one fluid step (the bound is measured one step behind) [-].
-constexpr double adaptive_fluid_safety = 0.8;
-/// ... and at most this fraction of the smallest particle relaxation time of the last step
-/// (half the divergence limit explicit_drag_limit) [-].
-constexpr double adaptive_relaxation_fraction = 1.0;
-/// The automatic interval grows back towards its nominal value by at most this factor per
-/// fluid step (it drops at once where the bounds require) [-].
-constexpr double adaptive_growth = 1.25;
 /// Rows of the bed-height measure are this fraction of a particle diameter high [-]: fine
 /// enough that the measure does not lock to rows (0.25 d and 0.5 d rows gave the same rise
 /// rates, 2.5 d fluid cells 30 % less), coarse enough that a row holds several particles.
@@ -76,10 +67,6 @@ constexpr double default_memory_fraction = 0.8;
 /// cost of one coupled particle-step: the paper's water bed runs at 95-109 ns on one core
 /// (README), small beds cost more per particle [s].
 constexpr double estimated_seconds_per_particle_step = 200e-9;
-/// The loosest voidage a packed bed of spheres reaches (random loose packing is about 0.44,
-/// Onoda & Liniger 1990; 0.5 bounds it): the checks before packing use the relaxation time
-/// there, the largest a packed bed can have [-].
-constexpr double loosest_packed_voidage = 0.5;
 /// Rows with a solid fraction above this count as occupied (bed-height measure) [-].
 constexpr double occupied_phi = 1e-3;
 
@@ -327,6 +314,23 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     }
     fluid_->initialise_hydrostatic(eps_, inlet_->at(0.0));
     refresh_cell_fields();
+    // The coupling limit of the packed bed in the initial flow: the automatic interval starts
+    // within it (the later ones follow each fluid step's, adapt_interval); a fixed one beyond
+    // it is told so.
+    exchange_->coefficients(dem_->particles(), *weights_, {eps_, ux_, uy_, dpdx_, dpdy_}, sources_);
+    last_min_coupling_limit_ = exchange_->min_coupling_limit();
+    if (adaptive_interval_)
+      interval_ = std::clamp(
+          static_cast<int>(adaptive_coupling_fraction * last_min_coupling_limit_ / cfg.dt), 1,
+          interval_);
+    else if (verbose_ && interval_ * cfg.dt > last_min_coupling_limit_)
+      std::printf("[run] note: coupling.interval = %d gives dt_cfd = %s s, %s x the coupling's "
+                  "stability limit a* m/K' = %s s of the packed bed: its collective mode grows "
+                  "(%s)\n",
+                  interval_, num(interval_ * cfg.dt).c_str(),
+                  num(interval_ * cfg.dt / last_min_coupling_limit_).c_str(),
+                  num(last_min_coupling_limit_).c_str(),
+                  coupling_remedy(last_min_coupling_limit_).c_str());
   } else {
     interval_ = std::max(1, static_cast<int>(dem_only_chunk_fraction *
                                              scene_.config().run.output_interval / cfg.dt));
@@ -419,8 +423,22 @@ void CoupledRun::preflight(const dem::DemConfig& cfg) const {
         ": the drag held over one DEM step is unstable; allowed range material.mu <= about " +
         num(material_.mu * max_fraction * tau_rest / cfg.dt) + " Pa s, or dem.dt <= " +
         num(max_fraction * tau_rest) + " s");
+  // The lagged coupling's limit (coupling_stability.hpp) in the loosest packed bed at rest:
+  // beyond it no coupling interval is stable, even one DEM step.
+  const double limit_rest = exchange->coupling_limit(loosest_packed_voidage, 0.0);
+  if (cfg.dt > limit_rest)
+    throw std::invalid_argument(
+        "dem.dt = " + num(cfg.dt) + " s is outside the allowed range (0, " + num(limit_rest) +
+        "] s: the lagged fluid-particle coupling's stability limit a* m/K' in a packed bed at "
+        "rest (eps = " + num(loosest_packed_voidage) + ", rho_f/rho_p = " +
+        num(material_.rho_f / material_.rho_p) + ", closure " + scene_.config().fluid.closure +
+        ", m/K = " + num(tau_rest) + " s), below which no coupling interval is stable, "
+        "not even one DEM step; a smaller dem.dt (with softer particles.E where the contacts "
+        "need it)");
   const double Re_max = material_.rho_f * material_.d * U_max / material_.mu;
   const double tau_fast = exchange->relaxation_time(loosest_packed_voidage, Re_max);
+  // (the coupling limit at the top velocity is met during the run: the automatic interval
+  // follows it, and a run whose dem.dt is beyond it is told what would do)
   if (cfg.dt > explicit_drag_limit * tau_fast) {
     double lo = 0, hi = U_max;  // the largest top velocity within the limit (tau falls with U)
     for (int k = 0; k < 60; ++k) {
@@ -449,8 +467,9 @@ std::string CoupledRun::description() const {
       << "; coupling every N = " << interval_ << " DEM steps, dt_cfd = " << dt_cfd()
       << " s = " << dt_cfd() / summary_.relaxation_time << " x tau_p (tau_p = "
       << summary_.relaxation_time << " s)"
-      << (adaptive_interval_ ? "; automatic: adapts to the fluid's explicit limit and the "
-                               "particle relaxation time during the run"
+      << (adaptive_interval_ ? "; automatic: at most 0.5 x the coupling's stability limit "
+                               "a* m/K' (now " + num(last_min_coupling_limit_) +
+                                   " s) and within the fluid's explicit limit during the run"
                              : "");
   } else {
     s << "; no fluid (DEM only)";
@@ -488,28 +507,11 @@ void CoupledRun::interval_step() {
         scale > 0 ? (std::abs(ledger.drag_on_particles_x - loss_x) +
                      std::abs(ledger.drag_on_particles_y - loss_y)) / scale
                   : 0.0;
-    summary_.min_relaxation_time = std::min(summary_.min_relaxation_time, ledger.min_relaxation_time);
-    if (adaptive_interval_) adapt_interval(last_fluid_.explicit_stable_dt, ledger.min_relaxation_time);
-    if (dt_cfd() > explicit_drag_limit * ledger.min_relaxation_time) {
-      // The drag is held over the N DEM steps of a fluid step: a particle whose relaxation
-      // time m/K is below dt_cfd/2 overshoots the fluid velocity and the pair diverges. The
-      // automatic interval is set from the packed bed's mean voidage; a denser cell (fine
-      // cells, a plug) can be far stiffer.
-      std::ostringstream os;
-      os << "coupling: unstable run at t = " << num(t_) << " s (fluid step "
-         << summary_.fluid_steps + 1 << "): dt_cfd = " << num(dt_cfd()) << " s (coupling.interval "
-         << interval_ << " x dem.dt) exceeds " << num(explicit_drag_limit)
-         << " x the smallest particle relaxation time m/K = " << num(ledger.min_relaxation_time)
-         << " s (drag held explicit over a fluid step diverges beyond it); allowed range "
-            "coupling.interval <= "
-         << static_cast<long>(explicit_drag_limit * ledger.min_relaxation_time /
-                              dem_->config().dt)
-         << ", e.g. a smaller coupling.relaxation_fraction or coarser fluid cells";
-      throw Instability(os.str());
-    }
+    check_coupling(ledger);
     last_drag_y_ = ledger.drag_on_particles_y;
     last_max_Re_ = ledger.max_Re;
     last_min_relaxation_time_ = ledger.min_relaxation_time;
+    last_min_coupling_limit_ = ledger.min_coupling_limit;
     summary_.max_momentum_balance = std::max(summary_.max_momentum_balance, last_momentum_balance_);
     summary_.max_mass_balance = std::max(summary_.max_mass_balance, last_fluid_.mass_balance_relative);
     summary_.max_cfl = std::max(summary_.max_cfl, last_fluid_.max_cfl);
@@ -521,10 +523,14 @@ void CoupledRun::interval_step() {
          << "): the explicit convection and diffusion number at the "
          << last_fluid_.explicit_stability_face << "-face (" << last_fluid_.explicit_stability_i
          << ", " << last_fluid_.explicit_stability_j << ") is "
-         << num(last_fluid_.explicit_stability) << " > 1 at dt_cfd = " << num(dt_cfd())
-         << " s; allowed range coupling.interval <= "
-         << static_cast<long>(interval_ / last_fluid_.explicit_stability)
-         << " (or coarser fluid cells)";
+         << num(last_fluid_.explicit_stability) << " > 1 at dt_cfd = " << num(dt_cfd()) << " s; ";
+      const long allowed = static_cast<long>(interval_ / last_fluid_.explicit_stability);
+      if (allowed >= 1)
+        os << "allowed range coupling.interval <= " << allowed << " (or coarser fluid cells)";
+      else
+        os << "no coupling interval is within it at dem.dt = " << num(dem_->config().dt)
+           << " s: a dem.dt <= " << num(dt_cfd() / last_fluid_.explicit_stability)
+           << " s, or coarser fluid cells";
       throw Instability(os.str());
     }
     eps_old_ = eps_;
@@ -538,17 +544,16 @@ void CoupledRun::interval_step() {
       dem_->run(interval_);
     } catch (const dem::DemInstability& e) {
       // The DEM counts its steps and time from the start of packing; say the run's time too.
-      // Where the drag held over this interval overshoots (dt_cfd beyond the smallest m/K, the
-      // automatic interval's bound), name it: the coupling is the likely cause even where the
-      // divergence reached the DEM's limits before the stop at explicit_drag_limit x m/K.
+      // Where the coupling is beyond its stability limit over this interval, name it: it is
+      // the likely cause even where the divergence reached the DEM's limits first.
       std::string cause;
-      if (fluid_ && dt_cfd() > adaptive_relaxation_fraction * last_min_relaxation_time_)
-        cause = "; the drag held over this fluid step overshoots: dt_cfd = " + num(dt_cfd()) +
-                " s (coupling.interval " + std::to_string(interval_) + " x dem.dt) is " +
-                num(dt_cfd() / last_min_relaxation_time_) +
-                " x the smallest particle relaxation time m/K = " + num(last_min_relaxation_time_) +
-                " s (allowed range: at most " + num(explicit_drag_limit) +
-                " x; overshoots beyond 1 x); e.g. a smaller coupling.interval";
+      if (fluid_ && dt_cfd() > last_min_coupling_limit_)
+        cause = "; the coupling over this fluid step is beyond its stability limit: dt_cfd = " +
+                num(dt_cfd()) + " s (coupling.interval " + std::to_string(interval_) +
+                " x dem.dt) is " + num(dt_cfd() / last_min_coupling_limit_) +
+                " x the least coupling limit a* m/K' = " + num(last_min_coupling_limit_) +
+                " s (the smallest particle relaxation time m/K is " +
+                num(last_min_relaxation_time_) + " s); " + coupling_remedy(last_min_coupling_limit_);
       throw dem::DemInstability("at run time t = " + num(t_) + " s after packing (" +
                                 std::to_string(summary_.dem_steps) + " DEM steps since; the DEM's "
                                 "own step and t below include the packing's): " + e.what() + cause);
@@ -556,25 +561,6 @@ void CoupledRun::interval_step() {
     summary_.dem_steps += interval_;
   }
   t_ += dt_cfd();
-}
-
-void CoupledRun::adapt_interval(double explicit_stable_dt, double min_relaxation_time) {
-  // The automatic interval follows the state of the run: never beyond the nominal value set
-  // at the start, and below the two bounds measured on the last fluid step, so that neither
-  // stop below (explicit number > 1, dt_cfd > 2 tau) is reached by an interval it chose.
-  const double dt = dem_->config().dt;
-  double bound = nominal_interval_;
-  if (std::isfinite(explicit_stable_dt)) bound = std::min(bound, adaptive_fluid_safety * explicit_stable_dt / dt);
-  if (std::isfinite(min_relaxation_time))
-    bound = std::min(bound, adaptive_relaxation_fraction * min_relaxation_time / dt);
-  const int target = std::max(1, static_cast<int>(bound));
-  const int next = target < interval_
-                       ? target
-                       : std::min(target, std::max(interval_ + 1,
-                                                   static_cast<int>(adaptive_growth * interval_)));
-  if (next != interval_) ++summary_.coupling_interval_changes;
-  interval_ = next;
-  summary_.coupling_interval_min = std::min(summary_.coupling_interval_min, interval_);
 }
 
 void CoupledRun::check_contacts_in_run() const {
@@ -717,6 +703,7 @@ Sample CoupledRun::sample() const {
     s.max_Re = last_max_Re_;
     s.cg_iterations = last_fluid_.iterations;
     s.cg_residual = last_fluid_.residual;
+    s.coupling_number = dt_cfd() / last_min_coupling_limit_;
   }
   return s;
 }
@@ -833,6 +820,10 @@ const std::vector<SampleColumn>& columns_table() {
        [](const Sample& s) { return double(s.cg_iterations); }},
       {"cg_residual", "-", "relative residual of the last pressure solve",
        [](const Sample& s) { return s.cg_residual; }},
+      {"coupling_number", "-",
+       "dt_cfd over the least stability limit of the lagged coupling, min_i a*(eps_i) m_i/K'_i "
+       "(the bed's collective mode grows beyond 1; the automatic interval keeps it at 0.5)",
+       [](const Sample& s) { return s.coupling_number; }},
   };
   return table;
 }
@@ -840,7 +831,8 @@ const std::vector<SampleColumn>& columns_table() {
 constexpr const char* checkpoint_folder = "checkpoint";
 // 002: the pressure solver's lagged factor (FluidSolver::State) joined the state.
 // 003: and the sum of its lagged solves' iterations (the renewal rule, lagged_factor_policy.hpp).
-constexpr char run_checkpoint_magic[8] = {'F', 'B', 'R', 'U', 'N', '0', '0', '3'};
+// 004: the coupling's stability limit (the last fluid step's, and the summary's fields).
+constexpr char run_checkpoint_magic[8] = {'F', 'B', 'R', 'U', 'N', '0', '0', '4'};
 
 /// Keeps the header and the first `rows` rows of a CSV file (a resumed run drops what a
 /// killed run wrote after its checkpoint).
@@ -875,8 +867,9 @@ std::string output_reference_markdown() {
       "`fluidbed run DIR/scene.toml` runs it again, bitwise |\n"
       "| `timeseries.csv` | one row every `run.output_interval` (columns below); `fluidbed verify` "
       "cases write the same format |\n"
-      "| `summary.json` | counts, time steps, wall time, the packing, the stability report, the last "
-      "sample |\n"
+      "| `summary.json` | counts, time steps, wall time, the packing, the stability report, the "
+      "coupling's least stability limit and largest coupling number (`min_coupling_limit`, "
+      "`max_coupling_number`), the particles' least voidage and largest Re, the last sample |\n"
       "| `packed.ckpt`, `packed.json` | the packed bed and the keys that made it (`run --from DIR`) |\n"
       "| `checkpoint/` | the run's whole state (`run --resume DIR --duration T`), written every "
       "`run.checkpoint_interval` wall seconds and at the end |\n"
@@ -928,7 +921,7 @@ void visit_run_state(IO& io, Run& r) {
       io.pod(r.fluid_steps_dt), io.pod(r.surface_phi_ref), io.pod(r.last_phi_ref);
   io.vec(r.eps), io.vec(r.eps_old);
   io.pod(r.last_fluid), io.pod(r.last_momentum_balance), io.pod(r.last_drag_y),
-      io.pod(r.last_max_Re);
+      io.pod(r.last_max_Re), io.pod(r.last_min_coupling_limit);
   io.vec(r.inlet_times), io.vec(r.inlet_velocities), io.pod(r.inlet_profile);
   io.pod(r.has_fluid);
   io.vec(r.fluid.u), io.vec(r.fluid.v), io.vec(r.fluid.p), io.vec(r.fluid.eps),
@@ -941,7 +934,9 @@ void visit_run_state(IO& io, Run& r) {
       io.pod(m.dt_cfd), io.pod(m.relaxation_time), io.pod(m.max_cfl),
       io.pod(m.max_explicit_stability), io.pod(m.max_mass_balance),
       io.pod(m.max_momentum_balance), io.pod(m.wall_seconds), io.pod(m.fluid_seconds),
-      io.pod(m.ns_per_particle_step), io.pod(m.limited_cells_max), io.pod(m.min_relaxation_time);
+      io.pod(m.ns_per_particle_step), io.pod(m.limited_cells_max), io.pod(m.min_relaxation_time),
+      io.pod(m.min_coupling_limit), io.pod(m.max_coupling_number), io.pod(m.min_particle_voidage),
+      io.pod(m.max_particle_Re);
   io.pod(r.clock_active), io.pod(r.next_out), io.pod(r.next_snap), io.pod(r.snapshot),
       io.pod(r.csv_rows), io.vec(r.snapshot_times);
 }
@@ -955,6 +950,7 @@ struct RunState {
   std::vector<double> eps, eps_old;
   cfd::FluidStepReport last_fluid{};
   double last_momentum_balance = 0, last_drag_y = 0, last_max_Re = 0;
+  double last_min_coupling_limit = std::numeric_limits<double>::infinity();
   std::vector<double> inlet_times, inlet_velocities;
   std::int32_t inlet_profile = 0;
   std::uint8_t has_fluid = 0;
@@ -991,6 +987,7 @@ void CoupledRun::save_checkpoint(const std::string& dir) const {
   r.last_momentum_balance = last_momentum_balance_;
   r.last_drag_y = last_drag_y_;
   r.last_max_Re = last_max_Re_;
+  r.last_min_coupling_limit = last_min_coupling_limit_;
   if (inlet_) {
     r.inlet_times = inlet_->times();
     r.inlet_velocities = inlet_->velocities();
@@ -1105,6 +1102,7 @@ void CoupledRun::load_state(const std::string& dir, bool shared_past) {
   last_momentum_balance_ = r.last_momentum_balance;
   last_drag_y_ = r.last_drag_y;
   last_max_Re_ = r.last_max_Re;
+  last_min_coupling_limit_ = r.last_min_coupling_limit;
   if (fluid_) {
     if (!shared_past)  // a shared past keeps this run's own schedule
       inlet_.emplace(r.inlet_times, r.inlet_velocities,
@@ -1284,6 +1282,12 @@ void CoupledRun::run_until(double t_end, const std::string& out_dir) {
         {"min_relaxation_time", std::isfinite(summary_.min_relaxation_time)
                                     ? nlohmann::json(summary_.min_relaxation_time)
                                     : nlohmann::json(nullptr)},
+        {"min_coupling_limit", std::isfinite(summary_.min_coupling_limit)
+                                   ? nlohmann::json(summary_.min_coupling_limit)
+                                   : nlohmann::json(nullptr)},
+        {"max_coupling_number", summary_.max_coupling_number},
+        {"min_particle_voidage", summary_.min_particle_voidage},
+        {"max_particle_Re", summary_.max_particle_Re},
         {"max_cfl", summary_.max_cfl},
         {"max_explicit_stability", summary_.max_explicit_stability},
         {"dem_steps", summary_.dem_steps},

@@ -16,8 +16,8 @@ using namespace fluidbed::coupling;
 namespace {
 dem::Particles make_particles(std::size_t n, double R, double rho_p) {
   dem::Particles p;
-  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx_ext, &p.fy_ext, &p.fz_ext,
-                  &p.radius, &p.mass})
+  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.fx, &p.fy, &p.fz, &p.fx_ext,
+                  &p.fy_ext, &p.fz_ext, &p.radius, &p.mass})
     v->assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     p.radius[i] = R;
@@ -174,4 +174,63 @@ TEST_CASE("the exchange gives the same bits on 1, 2 and 3 threads", "[exchange][
     CHECK(b.ledger.max_Re == a.ledger.max_Re);
   }
   fluidbed::parallel::set_max_threads(0);
+}
+
+TEST_CASE("apply_forces moves the change of the external force into the DEM's last total force",
+          "[exchange]") {
+  // The DEM's next step opens with a half kick by p.f (its last evaluation, old external force
+  // included); apply_forces adds the change, so the new force acts over the whole interval.
+  // Reference: p.f + (f_ext,new - f_ext,old), to round-off of the forces' size.
+  const auto& pre = theory::preset("water-glass");
+  const CellGrid grid{4, 4, 0.002, 0.002, 2e-4, false};
+  CellWeights w(grid, VoidageMethod::exact, 1e-4);
+  auto p = make_particles(1, 1e-4, pre.material.rho_p);
+  p.x[0] = 0.0011, p.y[0] = 0.0009, p.vy[0] = -1e-3, p.vz[0] = 2e-4;
+  const double contacts_and_gravity_y = -3e-7, old_ext_y = 5e-8, old_ext_x = -1e-8;
+  p.fx_ext[0] = old_ext_x, p.fy_ext[0] = old_ext_y;
+  p.fx[0] = 1e-8 + old_ext_x, p.fy[0] = contacts_and_gravity_y + old_ext_y, p.fz[0] = 0;
+  w.update(p.x, p.y, p.radius);
+  std::vector<double> eps(16, 0.6), ux(16, 1e-3), uy(16, 2e-3), dpdy(16, -14700.0), zero(16, 0.0);
+  const CellFields f{eps, ux, uy, zero, dpdy};
+  ExchangeSources s;
+  auto ex = make_exchange("difelice", pre.material);
+  ex->coefficients(p, w, f, s);
+  ex->apply_forces(p, w, f);
+  const double scale = 1e-7;
+  CHECK(p.fx[0] == Approx(1e-8 + p.fx_ext[0]).margin(1e-15 * scale));
+  CHECK(p.fy[0] == Approx(contacts_and_gravity_y + p.fy_ext[0]).margin(1e-15 * scale));
+  CHECK(p.fz[0] == Approx(p.fz_ext[0]).margin(1e-15 * scale));
+  CHECK(p.fy_ext[0] != Approx(old_ext_y));  // the force did change
+}
+
+TEST_CASE("the exchange's coupling limit is a*(eps) m / K' at each particle", "[exchange]") {
+  // Reference: coupling_stability.hpp's a* (bisected) times m/K (relaxation_time) over
+  // 1 + dlnF/dlnRe by a central difference of the theory's DragModel; 1e-3 relative (the
+  // table's node below eps and the forward difference in the exchange).
+  const auto& pre = theory::preset("water-glass");
+  const CellGrid grid{4, 4, 0.002, 0.002, 2e-4, false};
+  CellWeights w(grid, VoidageMethod::exact, 1e-4);
+  auto p = make_particles(1, 1e-4, pre.material.rho_p);
+  p.x[0] = 0.0011, p.y[0] = 0.0009, p.vy[0] = -1e-2;
+  w.update(p.x, p.y, p.radius);
+  for (double e : {0.42, 0.6, 0.9}) {
+    std::vector<double> eps(16, e), ux(16, 0.0), uy(16, 2e-2), zero(16, 0.0);
+    const CellFields f{eps, ux, uy, zero, zero};
+    for (const auto& info : theory::closure_list()) {
+      INFO(info.name << " at eps = " << e);
+      auto ex = make_exchange(info.name, pre.material);
+      ExchangeSources s;
+      ex->coefficients(p, w, f, s);
+      const double U_s = e * 3e-2;
+      const double Re = pre.material.rho_f * pre.material.d * U_s / pre.material.mu;
+      const theory::DragModel drag(info.name, pre.material);
+      const double h = 1e-4;
+      const double dlnF = (std::log(drag.F(e, Re * (1 + h))) - std::log(drag.F(e, Re * (1 - h)))) /
+                          (std::log1p(h) - std::log1p(-h));
+      const double expected = lagged_coupling_limit(e, pre.material.rho_f / pre.material.rho_p) *
+                              ex->relaxation_time(e, Re) / (1.0 + std::max(0.0, dlnF));
+      CHECK(ex->min_coupling_limit() == Approx(expected).epsilon(1e-3));
+      CHECK(ex->coupling_limit(e, Re) == Approx(expected).epsilon(1e-3));
+    }
+  }
 }

@@ -56,6 +56,9 @@ struct Sample {
   double max_Re = 0;          ///< [-]
   int cg_iterations = 0;
   double cg_residual = 0;
+  /// dt_cfd / the least coupling limit of the last fluid step (coupling_stability.hpp): the
+  /// bed's collective mode grows beyond 1 [-]
+  double coupling_number = 0;
 };
 
 struct RunSummary {
@@ -77,6 +80,11 @@ struct RunSummary {
   int limited_cells_max = 0;      ///< cells whose voidage hit the floor or ceiling
   /// Smallest particle relaxation time m/K met in the run [s] (the run stops if dt_cfd > 2x it).
   double min_relaxation_time = std::numeric_limits<double>::infinity();
+  /// Least coupling limit min_i a*(eps_i) m_i / K'_i met in the run (coupling_stability.hpp) [s]
+  double min_coupling_limit = std::numeric_limits<double>::infinity();
+  double max_coupling_number = 0;   ///< max of dt_cfd / that limit over the fluid steps [-]
+  double min_particle_voidage = 1;  ///< least voidage eps_i at a particle [-]
+  double max_particle_Re = 0;       ///< largest particle Reynolds number [-]
 };
 
 /// One column of timeseries.csv: its name, SI unit, meaning and the Sample field it holds.
@@ -182,6 +190,10 @@ class CoupledRun {
   const RunSummary& summary() const { return summary_; }
   double time() const { return t_; }
   int coupling_interval() const { return interval_; }
+  /// The least coupling stability limit min_i a*(eps_i) m_i / K'_i of the last fluid step (at
+  /// the start: of the packed bed in the initial flow, with the automatic interval) [s];
+  /// infinite before it is first evaluated (coupling_stability.hpp).
+  double coupling_limit() const { return last_min_coupling_limit_; }
   /// The automatic interval's ceiling (from the particle relaxation time and the fluid's
   /// explicit limit at the schedule's top velocity); the fixed interval otherwise.
   int nominal_interval() const { return adaptive_interval_ ? nominal_interval_ : interval_; }
@@ -205,8 +217,14 @@ class CoupledRun {
   void preflight(const dem::DemConfig& cfg) const;
   void check_contacts_in_run() const;
   /// Automatic interval: the next interval from the last fluid step's explicit-stable dt and
-  /// smallest particle relaxation time, at most nominal_interval_.
-  void adapt_interval(double explicit_stable_dt, double min_relaxation_time);  ///< dem.allow_unstable_dt: stop where contacts exceed the limit
+  /// least coupling limit (coupling_stability.hpp), at most nominal_interval_
+  /// (coupling_interval.cpp).
+  void adapt_interval(double explicit_stable_dt, double min_coupling_limit);
+  /// After each fluid step: the summary's coupling fields, the notes a run gives once (a closure
+  /// beyond its validity, no interval within the coupling limit), the drag's stop.
+  void check_coupling(const coupling::ExchangeLedger& ledger);
+  /// What would make the coupling stable where no interval at this dem.dt can (a message part).
+  std::string coupling_remedy(double limit_dt) const;
   /// load_checkpoint and load_shared_past: the checks, then the state.
   void load_state(const std::string& dir, bool shared_past);
   void refresh_cell_fields();
@@ -240,6 +258,10 @@ class CoupledRun {
   double last_max_Re_ = 0;
   /// Smallest m/K of the last fluid step (the drag the DEM interval under way holds) [s].
   double last_min_relaxation_time_ = std::numeric_limits<double>::infinity();
+  /// Least coupling limit of the last fluid step [s] (checkpointed: the sample reads it).
+  double last_min_coupling_limit_ = std::numeric_limits<double>::infinity();
+  bool closure_noted_ = false;   ///< the closure's validity note is given
+  bool coupling_noted_ = false;  ///< the note that no interval is within the limit is given
   std::vector<Sample> samples_;
   double surface_phi_ref_ = 0;        ///< held reference of bed_height() (0: not yet set)
   mutable double last_phi_ref_ = 0;   ///< the reference bed_height() last used

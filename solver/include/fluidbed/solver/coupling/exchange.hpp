@@ -16,10 +16,13 @@
 //     source, sum_c Omega (beta_c u_c^{n+1} - beta_v_c), because the same K_i, weights and
 //     v_i^n enter both. The momentum given to the particles therefore equals the momentum
 //     taken from the fluid to round-off (the ledger).
-// Holding f_d fixed over dt_cfd is explicit in the particle velocity. It is stable for
-// dt_cfd < 2 tau_p and accurate for dt_cfd << tau_p, where tau_p = m_i / K_i is the particle
-// relaxation time. The coupled run derives N from tau_p and refuses intervals beyond a stated
-// fraction of it.
+// Holding f_d fixed over dt_cfd is explicit in the particle velocity. One particle alone is
+// stable for dt_cfd < 2 tau_p, tau_p = m_i / K_i its relaxation time; in a bed the pressure's
+// response to the solid flux and the displaced fluid's inertia, both lagged one interval, bound
+// it far lower (coupling_stability.hpp: dt_cfd < a*(eps_i, rho_f/rho_p) m_i / K'_i, with K' the
+// drag's derivative in the slip). coefficients() evaluates that limit per particle; the ledger
+// carries its minimum, from which the coupled run sizes the automatic interval.
+#include "fluidbed/solver/coupling/coupling_stability.hpp"
 #include "fluidbed/solver/coupling/voidage.hpp"
 #include "fluidbed/solver/dem/particles.hpp"
 #include "fluidbed/theory/material.hpp"
@@ -47,7 +50,10 @@ struct ExchangeLedger {
   double drag_on_particles_x = 0, drag_on_particles_y = 0;  ///< sum_i f_d,i
   double pressure_on_particles_y = 0;                        ///< sum_i f_p,i (y)
   double min_relaxation_time = 0;                            ///< min_i m_i / K_i [s]
+  /// min_i a*(eps_i) m_i / K'_i: the largest stable dt_cfd (coupling_stability.hpp) [s]
+  double min_coupling_limit = 0;
   double max_Re = 0;                                         ///< largest particle Re [-]
+  double min_eps = 1;                                        ///< least particle voidage eps_i [-]
 };
 
 class Exchange {
@@ -62,6 +68,11 @@ class Exchange {
   /// m_i / K_i of a particle at voidage eps and particle Reynolds number Re (0: at rest in
   /// fluid at rest; for choosing N and for the limits checked before packing).
   virtual double relaxation_time(double eps, double Re) const = 0;
+  /// a*(eps, rho_f/rho_p) m / K'(eps, Re): the largest stable dt_cfd of one particle of the
+  /// material at voidage eps and Re (coupling_stability.hpp) [s].
+  virtual double coupling_limit(double eps, double Re) const = 0;
+  /// The least coupling limit over the particles of the last coefficients() [s].
+  virtual double min_coupling_limit() const = 0;
 };
 
 /// Builds the exchange for a registered closure (throws on an unknown name).
