@@ -183,14 +183,18 @@ std::vector<Param> build_table() {
               "DEM steps per fluid step; 0: automatic, starting at coupling.relaxation_fraction "
               "times the particle relaxation time at the packed voidage, at most 0.9 x the "
               "fluid's clear-fluid explicit limit (convection at the top inlet velocity, viscous "
-              "diffusion) and at most 0.5 x the coupling's stability limit min_i a*(eps_i) m_i/K'_i "
+              "diffusion) and at most coupling.stability_fraction x the coupling's stability limit min_i a*(eps_i) m_i/K'_i "
               "of the packed bed in the initial flow, then at every fluid step at most 0.8 x the "
-              "dt where the last step's explicit number reaches 1 and at most 0.5 x the "
+              "dt where the last step's explicit number reaches 1 and at most coupling.stability_fraction x the "
               "stability limit of the last step (coupling_stability.hpp: the pressure's response "
               "to the solid flux and the displaced fluid's inertia, lagged one fluid step)"),
       number(FIELD(coupling, relaxation_fraction), "-", 0.2, 0, 1,
              "dt_cfd as a fraction of the particle relaxation time (automatic interval)", false,
              true),
+      number(FIELD(coupling, stability_fraction), "-", 0.35, 0, 1,
+             "dt_cfd as a fraction of the coupling's stability limit min_i a*(eps_i) m_i/K'_i "
+             "(automatic interval; beds oscillated from 0.4-0.8 of it, issue 44: "
+             "verification/coupled/property_sweep; larger: fewer fluid steps)", false, true),
       number(FIELD(coupling, max_relaxation_fraction), "-", 1.0, 0, 2,
              "refuse dt_cfd above this fraction of the relaxation time (explicit drag on the "
              "particles over a fluid step is unstable beyond 2)", false, true),

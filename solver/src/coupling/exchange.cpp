@@ -56,6 +56,25 @@ class ClosureExchange final : public Exchange {
           return std::array<double, 3>{k, k * vx0_[i], k * vy0_[i]};
         },
         {std::span<double>(s.beta), std::span<double>(s.beta_vx), std::span<double>(s.beta_vy)});
+    // K' = K (1 + dlnF/dlnRe): the stiffening at the bed's largest Re and at its least and
+    // largest voidage, the largest of the two, for every particle. dlnF/dlnRe rises with Re
+    // (0 in Stokes flow, 1 in Newton's regime) and is monotone in eps for the registered
+    // closures, so this bounds each particle's own; two closure calls per fluid step instead
+    // of one per particle (which cost 1.5 ms per fluid step on the paper's bed).
+    double eps_lo = 1, eps_hi = 0, Re_hi = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      eps_lo = std::min(eps_lo, eps_[i]);
+      eps_hi = std::max(eps_hi, eps_[i]);
+      Re_hi = std::max(Re_hi, Re_[i]);
+    }
+    stiffening_ = n ? std::max(stiffening(eps_lo, Re_hi), stiffening(eps_hi, Re_hi)) : 1.0;
+  }
+
+  /// 1 + dlnF/dlnRe by a forward difference in Re (1 at Re = 0, where F is flat in Re).
+  double stiffening(double eps, double Re) const {
+    const double F0 = closure_.F(eps, Re);
+    const double F1 = closure_.F(eps, Re * (1.0 + re_step));
+    return 1.0 + std::max(0.0, (F1 - F0) / (F0 * re_step));
   }
 
   // K_i and Re_i of particles [i0, i1), at most `block` of them.
@@ -63,7 +82,7 @@ class ClosureExchange final : public Exchange {
                                           const CellWeights& w, const CellFields& f) {
     const double rho_over_mu = m_.rho_f / m_.mu;
     const double stokes = 3.0 * pi * m_.mu;
-    std::array<double, block> eps_b, Re_b, F_b;
+    std::array<double, block> eps_b, Re_b;
     const std::size_t m = i1 - i0;
     // v^n, held for the forces after the fluid step (copied here, by the thread that reads it)
     std::copy(p.vx.begin() + std::ptrdiff_t(i0), p.vx.begin() + std::ptrdiff_t(i1), vx0_.begin() + std::ptrdiff_t(i0));
@@ -85,18 +104,16 @@ class ClosureExchange final : public Exchange {
       const std::size_t i = i0 + k;
       const double d_i = 2.0 * p.radius[i];
       Re_[i] = Re_b[k];
-      eps_[i] = eps_b[k];
-      F_b[k] = closure_.F(eps_b[k], Re_b[k]);
-      K_[i] = stokes * d_i * F_b[k] * eps_b[k];  // Eq. (2): f_d = K (u - v)
+      K_[i] = stokes * d_i * closure_.F(eps_b[k], Re_b[k]) * eps_b[k];  // Eq. (2): f_d = K (u - v)
     }
-    // The coupling's stability limit a*(eps_i) m_i / K'_i, K' = K (1 + dlnF/dlnRe) (a forward
-    // difference in Re; 0 at Re = 0, where F is flat). Only the interval reads it.
+    // The coupling's stability limit at rest, a*(eps_i) m_i / K_i; coefficients() divides the
+    // least by the stiffening 1 + dlnF/dlnRe. Only the interval reads it. A loop of its own:
+    // another store in the closure's loop above kept GCC from vectorising it (the fluid step
+    // on the paper's bed cost 2.7 against 1.4 ms).
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i0 + k;
-      const double F1 = closure_.F(eps_b[k], Re_b[k] * (1.0 + re_step));
-      const double stiffening = 1.0 + std::max(0.0, (F1 - F_b[k]) / (F_b[k] * re_step));
-      limit_[i] = K_[i] > 0 ? limit_table_(eps_b[k]) * p.mass[i] / (K_[i] * stiffening)
-                            : std::numeric_limits<double>::infinity();
+      eps_[i] = eps_b[k];
+      limit_[i] = limit_table_(eps_b[k]) * p.mass[i] / K_[i];  // K > 0: F > 0
     }
   }
 
@@ -126,6 +143,7 @@ class ClosureExchange final : public Exchange {
       L.max_Re = std::max(L.max_Re, B.max_Re);
       L.min_eps = std::min(L.min_eps, B.min_eps);
     }
+    L.min_coupling_limit /= stiffening_;
     return L;
   }
 
@@ -172,16 +190,13 @@ class ClosureExchange final : public Exchange {
   }
 
   double coupling_limit(double eps, double Re) const override {
-    const double F0 = closure_.F(eps, Re);
-    const double F1 = closure_.F(eps, Re * (1.0 + re_step));
-    const double stiffening = 1.0 + std::max(0.0, (F1 - F0) / (F0 * re_step));
-    return limit_table_(eps) * relaxation_time(eps, Re) / stiffening;
+    return limit_table_(eps) * relaxation_time(eps, Re) / stiffening(eps, Re);
   }
 
   double min_coupling_limit() const override {
     double least = std::numeric_limits<double>::infinity();
     for (double t : limit_) least = std::min(least, t);
-    return least;
+    return least / stiffening_;
   }
 
  private:
@@ -199,7 +214,8 @@ class ClosureExchange final : public Exchange {
   Closure closure_;
   theory::Material m_;
   CouplingLimitTable limit_table_;  // a*(eps) at this material's rho_f / rho_p
-  std::vector<double> K_, vx0_, vy0_, vz0_, Re_, eps_, limit_;
+  std::vector<double> K_, vx0_, vy0_, vz0_, Re_, eps_, limit_;  // limit_: a* m / K, at rest
+  double stiffening_ = 1.0;  // 1 + dlnF/dlnRe of the last coefficients(), the bed's bound
   std::vector<ExchangeLedger> block_ledger_;  // the ledger of each block of particles
 };
 

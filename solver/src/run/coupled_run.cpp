@@ -321,7 +321,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
     last_min_coupling_limit_ = exchange_->min_coupling_limit();
     if (adaptive_interval_)
       interval_ = std::clamp(
-          static_cast<int>(adaptive_coupling_fraction * last_min_coupling_limit_ / cfg.dt), 1,
+          static_cast<int>(scene_.config().coupling.stability_fraction * last_min_coupling_limit_ / cfg.dt), 1,
           interval_);
     else if (verbose_ && interval_ * cfg.dt > last_min_coupling_limit_)
       std::printf("[run] note: coupling.interval = %d gives dt_cfd = %s s, %s x the coupling's "
@@ -337,6 +337,7 @@ CoupledRun::CoupledRun(const scene::Scene& scene, bool verbose, const std::strin
   }
   summary_.coupling_interval = interval_;
   summary_.coupling_interval_min = interval_;
+  summary_.coupling_interval_max = interval_;
   summary_.dt_cfd = interval_ * cfg.dt;
   bed_height();  // no reference held yet: measures the packed bed's own phi_ref
   surface_phi_ref_ = last_phi_ref_;
@@ -467,10 +468,11 @@ std::string CoupledRun::description() const {
       << "; coupling every N = " << interval_ << " DEM steps, dt_cfd = " << dt_cfd()
       << " s = " << dt_cfd() / summary_.relaxation_time << " x tau_p (tau_p = "
       << summary_.relaxation_time << " s)"
-      << (adaptive_interval_ ? "; automatic: at most 0.5 x the coupling's stability limit "
-                               "a* m/K' (now " + num(last_min_coupling_limit_) +
+      << (adaptive_interval_ ? "; automatic: at most " + num(scene_.config().coupling.stability_fraction) +
+                                   " x the coupling's stability limit a* m/K' (now " +
+                                   num(last_min_coupling_limit_) +
                                    " s) and within the fluid's explicit limit during the run"
-                             : "");
+                             : "; coupling limit a* m/K' " + num(last_min_coupling_limit_) + " s");
   } else {
     s << "; no fluid (DEM only)";
   }
@@ -822,7 +824,7 @@ const std::vector<SampleColumn>& columns_table() {
        [](const Sample& s) { return s.cg_residual; }},
       {"coupling_number", "-",
        "dt_cfd over the least stability limit of the lagged coupling, min_i a*(eps_i) m_i/K'_i "
-       "(the bed's collective mode grows beyond 1; the automatic interval keeps it at 0.5)",
+       "(the bed's collective mode grows beyond 1; the automatic interval keeps it at coupling.stability_fraction)",
        [](const Sample& s) { return s.coupling_number; }},
   };
   return table;
@@ -930,7 +932,8 @@ void visit_run_state(IO& io, Run& r) {
       io.pod(r.fluid.factor_iterations);
   auto& m = r.summary;
   io.pod(m.dem_steps), io.pod(m.fluid_steps), io.pod(m.coupling_interval),
-      io.pod(m.coupling_interval_min), io.pod(m.coupling_interval_changes), io.pod(m.dt_dem),
+      io.pod(m.coupling_interval_min), io.pod(m.coupling_interval_max),
+      io.pod(m.coupling_interval_changes), io.pod(m.dt_dem),
       io.pod(m.dt_cfd), io.pod(m.relaxation_time), io.pod(m.max_cfl),
       io.pod(m.max_explicit_stability), io.pod(m.max_mass_balance),
       io.pod(m.max_momentum_balance), io.pod(m.wall_seconds), io.pod(m.fluid_seconds),
@@ -1276,6 +1279,7 @@ void CoupledRun::run_until(double t_end, const std::string& out_dir) {
         {"coupling_interval", summary_.coupling_interval},
         {"coupling_interval_adaptive", adaptive_interval_},
         {"coupling_interval_min", summary_.coupling_interval_min},
+        {"coupling_interval_max", summary_.coupling_interval_max},
         {"coupling_interval_changes", summary_.coupling_interval_changes},
         {"dt_cfd", summary_.dt_cfd},
         {"relaxation_time", summary_.relaxation_time},

@@ -42,7 +42,7 @@ void CoupledRun::adapt_interval(double explicit_stable_dt, double min_coupling_l
   double bound = nominal_interval_;
   if (std::isfinite(explicit_stable_dt)) bound = std::min(bound, adaptive_fluid_safety * explicit_stable_dt / dt);
   if (std::isfinite(min_coupling_limit))
-    bound = std::min(bound, adaptive_coupling_fraction * min_coupling_limit / dt);
+    bound = std::min(bound, scene_.config().coupling.stability_fraction * min_coupling_limit / dt);
   const int target = std::max(1, static_cast<int>(bound));
   const int next = target < interval_
                        ? target
@@ -51,6 +51,7 @@ void CoupledRun::adapt_interval(double explicit_stable_dt, double min_coupling_l
   if (next != interval_) ++summary_.coupling_interval_changes;
   interval_ = next;
   summary_.coupling_interval_min = std::min(summary_.coupling_interval_min, interval_);
+  summary_.coupling_interval_max = std::max(summary_.coupling_interval_max, interval_);
 }
 
 void CoupledRun::check_coupling(const coupling::ExchangeLedger& ledger) {

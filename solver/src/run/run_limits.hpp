@@ -14,11 +14,6 @@ constexpr double loosest_packed_voidage = 0.5;
 /// which the last fluid step's explicit number would have reached 1. The margin covers the
 /// change of the state over one fluid step (the bound is measured one step behind) [-].
 constexpr double adaptive_fluid_safety = 0.8;
-/// The automatic interval keeps dt_cfd at this fraction of the least coupling limit
-/// min_i a*(eps_i) m_i / K'_i (coupling_stability.hpp), at the start and after each fluid step.
-/// The margin covers the bound's one-step lag and the cells denser than their particles' mean
-/// (verification/coupled/coupling_stability: the runs' thresholds lie at 0.7-1.4 of it) [-].
-constexpr double adaptive_coupling_fraction = 0.5;
 /// The automatic interval grows back towards its nominal value by at most this factor per
 /// fluid step (it drops at once where the bounds require) [-].
 constexpr double adaptive_growth = 1.25;

@@ -65,8 +65,9 @@ struct RunSummary {
   std::string scene;
   std::int64_t dem_steps = 0;
   std::int64_t fluid_steps = 0;
-  int coupling_interval = 0;        ///< at the start (automatic: the nominal value)
+  int coupling_interval = 0;        ///< at the start (automatic: at most its ceiling)
   int coupling_interval_min = 0;    ///< smallest interval used (automatic intervals adapt)
+  int coupling_interval_max = 0;    ///< largest interval used
   std::int64_t coupling_interval_changes = 0;  ///< how often the automatic interval changed
   double dt_dem = 0, dt_cfd = 0;
   double relaxation_time = 0;     ///< particle relaxation time at the packed voidage [s]

@@ -58,7 +58,7 @@ struct FluidSection {
 };
 struct CouplingSection {
   int interval;
-  double relaxation_fraction, max_relaxation_fraction;
+  double relaxation_fraction, max_relaxation_fraction, stability_fraction;
 };
 struct InletSection {
   std::string profile;

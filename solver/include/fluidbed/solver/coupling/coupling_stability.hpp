@@ -25,6 +25,7 @@
 // 1.2; where M > 2 (eps below 0.29 at a density ratio of 1.2) no interval is stable.
 // The automatic coupling interval keeps dt_cfd at a fraction of min_i a*(eps_i) m_i / K'_i
 // (CoupledRun); verification/coupled/coupling_stability checks the bound against runs.
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -46,9 +47,8 @@ class CouplingLimitTable {
   static constexpr int nodes = 1025;
   explicit CouplingLimitTable(double density_ratio);
   double operator()(double eps) const noexcept {
-    const double x = eps * double(nodes - 1);
-    const int k = x <= 0 ? 0 : (x >= double(nodes - 1) ? nodes - 1 : static_cast<int>(x));
-    return a_star_[static_cast<std::size_t>(k)];
+    const double x = std::clamp(eps * double(nodes - 1), 0.0, double(nodes - 1));
+    return a_star_[static_cast<std::size_t>(x)];
   }
   double density_ratio() const { return density_ratio_; }
 

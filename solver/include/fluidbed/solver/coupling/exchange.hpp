@@ -50,7 +50,8 @@ struct ExchangeLedger {
   double drag_on_particles_x = 0, drag_on_particles_y = 0;  ///< sum_i f_d,i
   double pressure_on_particles_y = 0;                        ///< sum_i f_p,i (y)
   double min_relaxation_time = 0;                            ///< min_i m_i / K_i [s]
-  /// min_i a*(eps_i) m_i / K'_i: the largest stable dt_cfd (coupling_stability.hpp) [s]
+  /// min_i a*(eps_i) m_i / K_i over 1 + dlnF/dlnRe at the bed's largest Re (its bound over
+  /// the particles): the largest stable dt_cfd (coupling_stability.hpp) [s]
   double min_coupling_limit = 0;
   double max_Re = 0;                                         ///< largest particle Re [-]
   double min_eps = 1;                                        ///< least particle voidage eps_i [-]
