@@ -35,6 +35,9 @@ add_test(NAME "verify:closures-table"
 # The seed scatter of a suite's records (verification/gold/scatter.py) on synthetic runs.
 add_test(NAME "verify:seed-scatter"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_scatter.py)
+# Two solvers' seeds record by record (verification/gold/compare_seeds.py) on synthetic ensembles.
+add_test(NAME "verify:compare-seeds"
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_compare_seeds.py)
 # The gold records' comparison (verification/gold/gold.py) on synthetic drifts.
 add_test(NAME "verify:gold-compare"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_gold.py)

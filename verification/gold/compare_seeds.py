@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""Whether a change moved a suite's records or only their realisation: the records of runs at
+several seeds of the changed solver against the seeds of the solver before (scatter.py's --json
+file), record by record, by Welch's t-test on the two means at 95 %.
+
+    compare_seeds.py BEFORE_SEEDS_JSON RESULTS_DIR [RESULTS_DIR ...] [--json FILE]
+
+Per record: the mean and standard deviation of each ensemble, Welch's t and its degrees of
+freedom, the change of the mean over the record's tolerance (in the record's own terms), and
+  consistent   |t| below the two-sided 95 % quantile: the ensembles do not tell the solvers
+               apart (a new realisation, not a regression);
+  SHIFT        beyond it: the mean moved by more than the seeds' scatter explains;
+  same / DIFF  no scatter on either side (outcomes, deterministic values): equal or not.
+Exit 0 always (a measurement); the caller decides (gold README: re-blessing on a change of
+the numerics).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gold import _num, load_results  # noqa: E402
+
+# Two-sided 95 % quantiles of Student's t by degrees of freedom (1-30); the normal beyond.
+T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+       2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+       2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t95(dof):
+    """The quantile at the largest tabulated integer dof not above `dof` (conservative)."""
+    k = max(1, int(math.floor(dof)))
+    return T95[k - 1] if k <= len(T95) else 1.960
+
+
+def mean_sd(xs):
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
+    return m, sd
+
+
+def welch(a, b):
+    """(t, dof) of mean(b) - mean(a); None where both ensembles have no scatter."""
+    (ma, sa), (mb, sb) = mean_sd(a), mean_sd(b)
+    va, vb = sa * sa / len(a), sb * sb / len(b)
+    if va + vb == 0:
+        return None
+    den = (va * va / (len(a) - 1) if va else 0.0) + (vb * vb / (len(b) - 1) if vb else 0.0)
+    return (mb - ma) / math.sqrt(va + vb), (va + vb) ** 2 / den
+
+
+def tolerance_scale(rec):
+    tol, th = rec.get("tolerance"), rec.get("theory")
+    if not _num(tol) or tol == 0:
+        return None
+    if rec.get("error_kind", "relative") == "relative":
+        return tol * abs(th) if _num(th) and th != 0 else None
+    return tol
+
+
+def compare(before, after_runs):
+    """before: scatter.py's records; after_runs: {record: [measured, ...]}. Rows of dicts."""
+    rows = []
+    for rec in before["records"]:
+        name = rec["record"]
+        a = [m for m in rec.get("measured", []) if _num(m)]
+        b = [m for m in after_runs.get(name, []) if _num(m)]
+        if len(a) < 2 or len(b) < 2:
+            rows.append({"record": name, "verdict": "too few seeds", "before": a, "after": b})
+            continue
+        (ma, sa), (mb, sb) = mean_sd(a), mean_sd(b)
+        w = welch(a, b)
+        scale = tolerance_scale(rec)
+        row = {"record": name, "before": a, "after": b, "mean_before": ma, "sd_before": sa,
+               "mean_after": mb, "sd_after": sb,
+               "change_over_tolerance": (mb - ma) / scale if scale else None}
+        if w is None:
+            row["verdict"] = "same" if ma == mb else "DIFF"
+        else:
+            t, dof = w
+            row.update(t=t, dof=dof, t95=t95(dof))
+            row["verdict"] = "consistent" if abs(t) < t95(dof) else "SHIFT"
+        rows.append(row)
+    return rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("before")
+    ap.add_argument("dirs", nargs="+")
+    ap.add_argument("--json")
+    a = ap.parse_args(argv)
+    with open(a.before) as f:
+        before = json.load(f)
+    after = {}
+    for d in a.dirs:
+        for c in load_results(d).get("cases", []):
+            after.setdefault(c["name"], []).append(c.get("measured"))
+    rows = compare(before, after)
+    for r in rows:
+        if "mean_before" not in r:
+            print(f"{r['record']:50s} {r['verdict']}")
+            continue
+        cot = r["change_over_tolerance"]
+        t = f"t {r['t']:+6.2f} (95 %: {r['t95']:.2f})" if "t" in r else " " * 22
+        print(f"{r['record']:50s} {r['mean_before']:.6g} +- {r['sd_before']:.2g} -> "
+              f"{r['mean_after']:.6g} +- {r['sd_after']:.2g}  {t}  "
+              f"change/tol {cot:+.3f}  {r['verdict']}" if cot is not None else
+              f"{r['record']:50s} {r['mean_before']:.6g} -> {r['mean_after']:.6g}  {t}  {r['verdict']}")
+    shifted = [r["record"] for r in rows if r["verdict"] in ("SHIFT", "DIFF")]
+    print(f"{len(rows)} records, {len(shifted)} shifted: {', '.join(shifted) or 'none'}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"before": a.before, "after": a.dirs, "records": rows}, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
