@@ -57,14 +57,17 @@ TEST_CASE("shared past: a step started from its sibling's past is bitwise the wh
   auto sharer = short_column("step-b", 1.2e-3, 0.9e-3);
   sharer.shares_past_with = "step-a";
 
-  v::run_case(donor, (base / "cases" / "step-a").string(), o);
+  const json donor_run = v::run_case(donor, (base / "cases" / "step-a").string(), o);
   const fs::path past = base / "cases" / "step-a" / "past";
   REQUIRE(fs::exists(past / "past.json"));
   json pj;
   std::ifstream(past / "past.json") >> pj;
-  // The last sample before the step: at most one sampling interval before it.
+  // The last sample before the step: at most one sampling interval before it, and half a fluid
+  // step (a sample is taken at the fluid step nearest its time; the automatic interval varies).
+  const double half_fluid_step = 0.5 * donor_run.at("run").at("coupling_interval_max").get<double>() *
+                                 donor_run.at("run").at("dt").get<double>();
   CHECK(pj.at("t").get<double>() < donor.t_step);
-  CHECK(pj.at("t").get<double>() > donor.t_step - donor.sample_interval - 1e-9);
+  CHECK(pj.at("t").get<double>() > donor.t_step - donor.sample_interval - half_fluid_step - 1e-9);
 
   const json shared = v::run_case(sharer, (base / "cases" / "step-b").string(), o);
   REQUIRE(shared.at("run").contains("shared_past"));

@@ -46,8 +46,11 @@ TEST_CASE("automatic coupling interval: adapts where the fixed starting interval
   CHECK(sum.max_mass_balance < 1e-9);
   CHECK(sum.max_momentum_balance < 1e-9);
 
+  // The fixed run 10 % above the ceiling the clear-fluid limit sets (nominal_interval(); the
+  // start itself may sit below it, at the coupling's stability limit).
   constexpr double above_start = 1.1;  // < 1/0.9: within the clear-fluid limit
-  s.set("coupling.interval=" + std::to_string(static_cast<int>(above_start * sum.coupling_interval)));
+  s.set("coupling.interval=" +
+        std::to_string(static_cast<int>(above_start * automatic.nominal_interval())));
   CoupledRun fixed(s, false);
   CHECK_THROWS_WITH(fixed.advance_to(packing_time),
                     Catch::Contains("explicit") && Catch::Contains("coupling.interval"));

@@ -330,8 +330,7 @@ std::vector<CaseSpec> extreme_cases() {
   // --- inlet velocity
   {
     // A packed plug carries a drag of ~U/u_mf times its weight on the top grid: at 2 u_t
-    // (~125x) stiff contacts hold it; at 10 u_t (~600x) the softened E = 1e7 Pa contacts are
-    // driven past 0.25 R into the grid (measured 0.254 R at t = 0.144 s) and the run stops.
+    // (~125x) stiff contacts hold it, and at 10 u_t (~600x) the softened E = 1e7 Pa ones.
     auto c = extreme("high-inlet-velocity", "water-glass",
                      cat({short_fall, small_water, {"dem.dt=2e-6"}}),
                      "very high inlet velocity: 0.05 m/s, 2 u_t (E = 1e8 Pa)", "stable-accurate",
@@ -340,12 +339,17 @@ std::vector<CaseSpec> extreme_cases() {
                      "as a plug against the top grid at its packed voidage");
     c.U = 0.05;
     v.push_back(c);
+    // Until issue 44 this run stopped, the plug driven past 0.25 R into the grid (0.254 R at
+    // t = 0.144 s, then at 0.066 s): with the interval at the coupling's stability limit the
+    // plug's load no longer oscillates on top of its static drag, and it holds (mean height
+    // 2.2 % above the packed plug's).
     auto d = extreme("high-inlet-velocity-soft", "water-glass", water,
                      "very high inlet velocity: 0.25 m/s, 10 u_t, softened contacts (E = 1e7 Pa)",
-                     "stopped", Check::packs_at_grid, 0.05, 0.3,
-                     "the plug's drag load exceeds what the softened contacts can carry");
+                     "stable-accurate", Check::packs_at_grid, 0.05, 0.3,
+                     "5 % relative on the mean particle height: the softened contacts carry the "
+                     "plug's drag load against the top grid at its packed voidage");
     d.U = 0.25;
-    v.push_back(says(d, "dem: unstable run: overlap/R"));
+    v.push_back(d);
   }
   {
     // Measured: the plug is driven into the top grid, wall overlap 0.39 R at t = 0.036 s.

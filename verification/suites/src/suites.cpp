@@ -1302,6 +1302,7 @@ Driven drive(const CaseSpec& spec_in, const std::string& dir, const CaseOptions&
                     {"packed_bed_from_cache", !cache.from.empty()},
                     {"simulated_s", run.time()},
                     {"coupling_interval_min", sum.coupling_interval_min},
+                    {"coupling_interval_max", sum.coupling_interval_max},
                     {"wall_s", d.wall_s},
                     {"resumed_from", resume ? json(ck.at("t")) : json(nullptr)},
                     {"max_mass_balance", sum.max_mass_balance},

@@ -20,8 +20,9 @@
 // stable for dt_cfd < 2 tau_p, tau_p = m_i / K_i its relaxation time; in a bed the pressure's
 // response to the solid flux and the displaced fluid's inertia, both lagged one interval, bound
 // it far lower (coupling_stability.hpp: dt_cfd < a*(eps_i, rho_f/rho_p) m_i / K'_i, with K' the
-// drag's derivative in the slip). coefficients() evaluates that limit per particle; the ledger
-// carries its minimum, from which the coupled run sizes the automatic interval.
+// drag's derivative in the slip). coefficients() evaluates a*(eps_i) m_i / K_i per particle and
+// the stiffening K'/K = 1 + dlnF/dlnRe once, bounded at the bed's largest Re; the ledger carries
+// the least limit, from which the coupled run sizes the automatic interval.
 #include "fluidbed/solver/coupling/coupling_stability.hpp"
 #include "fluidbed/solver/coupling/voidage.hpp"
 #include "fluidbed/solver/dem/particles.hpp"
