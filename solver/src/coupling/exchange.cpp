@@ -19,6 +19,13 @@ namespace {
 
 using theory::pi;
 
+/// What coefficients() reduces over a block of particles, then over the bed.
+struct BlockExtremes {
+  double limit_at_rest = std::numeric_limits<double>::infinity();  ///< min a*(eps_i) m_i/K_i [s]
+  double eps_lo = 1, eps_hi = 0;  ///< least and largest particle voidage [-]
+  double Re_hi = 0;               ///< largest particle Re [-]
+};
+
 template <class Closure>
 class ClosureExchange final : public Exchange {
  public:
@@ -35,15 +42,15 @@ class ClosureExchange final : public Exchange {
     vy0_.resize(n);
     vz0_.resize(n);
     Re_.resize(n);
-    eps_.resize(n);
-    limit_.resize(n);
+    block_extremes_.resize((n + block - 1) / block);
     // Blocks of particles: the gather of the cell fields, then the closure over the block in a
     // loop of its own, which vectorises where the closure is branch-free (Di Felice on det_math).
     // Each particle's K depends on it alone: neither blocks nor threads change a bit.
     // In the weights' ranges: each thread reads the weights it wrote.
     static_assert(CellWeights::block % block == 0, "the weights' ranges are whole blocks");
     w.for_ranges([&](int, std::size_t i0, std::size_t i1) {
-      for (std::size_t b = i0; b < i1; b += block) coefficients_block(b, std::min(i1, b + block), p, w, f);
+      for (std::size_t b = i0; b < i1; b += block)
+        block_extremes_[b / block] = coefficients_block(b, std::min(i1, b + block), p, w, f);
     });
     s.beta.assign(cells, 0.0);
     s.beta_vx.assign(cells, 0.0);
@@ -56,18 +63,22 @@ class ClosureExchange final : public Exchange {
           return std::array<double, 3>{k, k * vx0_[i], k * vy0_[i]};
         },
         {std::span<double>(s.beta), std::span<double>(s.beta_vx), std::span<double>(s.beta_vy)});
-    // K' = K (1 + dlnF/dlnRe): the stiffening at the bed's largest Re and at its least and
-    // largest voidage, the largest of the two, for every particle. dlnF/dlnRe rises with Re
-    // (0 in Stokes flow, 1 in Newton's regime) and is monotone in eps for the registered
-    // closures, so this bounds each particle's own; two closure calls per fluid step instead
-    // of one per particle (which cost 1.5 ms per fluid step on the paper's bed).
-    double eps_lo = 1, eps_hi = 0, Re_hi = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      eps_lo = std::min(eps_lo, eps_[i]);
-      eps_hi = std::max(eps_hi, eps_[i]);
-      Re_hi = std::max(Re_hi, Re_[i]);
+    // The blocks' extremes over the bed (min and max: exact in any order). K' = K (1 +
+    // dlnF/dlnRe): the stiffening at the bed's largest Re and at its least and largest
+    // voidage, the larger of the two, for every particle. dlnF/dlnRe rises with Re (0 in
+    // Stokes flow, 1 in Newton's regime) and is monotone in eps for the registered closures,
+    // so this bounds each particle's own; two closure calls per fluid step instead of one per
+    // particle (which cost 1.5 ms per fluid step on the paper's bed).
+    bed_ = BlockExtremes{};
+    for (const BlockExtremes& e : block_extremes_) {
+      bed_.limit_at_rest = std::min(bed_.limit_at_rest, e.limit_at_rest);
+      bed_.eps_lo = std::min(bed_.eps_lo, e.eps_lo);
+      bed_.eps_hi = std::max(bed_.eps_hi, e.eps_hi);
+      bed_.Re_hi = std::max(bed_.Re_hi, e.Re_hi);
     }
-    stiffening_ = n ? std::max(stiffening(eps_lo, Re_hi), stiffening(eps_hi, Re_hi)) : 1.0;
+    const double stiffening_bound =
+        n ? std::max(stiffening(bed_.eps_lo, bed_.Re_hi), stiffening(bed_.eps_hi, bed_.Re_hi)) : 1.0;
+    min_coupling_limit_ = bed_.limit_at_rest / stiffening_bound;
   }
 
   /// 1 + dlnF/dlnRe by a forward difference in Re (1 at Re = 0, where F is flat in Re).
@@ -77,9 +88,10 @@ class ClosureExchange final : public Exchange {
     return 1.0 + std::max(0.0, (F1 - F0) / (F0 * re_step));
   }
 
-  // K_i and Re_i of particles [i0, i1), at most `block` of them.
-  FLUIDBED_CLONES void coefficients_block(std::size_t i0, std::size_t i1, const dem::Particles& p,
-                                          const CellWeights& w, const CellFields& f) {
+  // K_i and Re_i of particles [i0, i1), at most `block` of them; returns the block's extremes.
+  FLUIDBED_CLONES BlockExtremes coefficients_block(std::size_t i0, std::size_t i1,
+                                                   const dem::Particles& p, const CellWeights& w,
+                                                   const CellFields& f) {
     const double rho_over_mu = m_.rho_f / m_.mu;
     const double stokes = 3.0 * pi * m_.mu;
     std::array<double, block> eps_b, Re_b;
@@ -106,15 +118,19 @@ class ClosureExchange final : public Exchange {
       Re_[i] = Re_b[k];
       K_[i] = stokes * d_i * closure_.F(eps_b[k], Re_b[k]) * eps_b[k];  // Eq. (2): f_d = K (u - v)
     }
-    // The coupling's stability limit at rest, a*(eps_i) m_i / K_i; coefficients() divides the
-    // least by the stiffening 1 + dlnF/dlnRe. Only the interval reads it. A loop of its own:
+    // The coupling's stability limit at rest, a*(eps_i) m_i / K_i (coefficients() divides the
+    // least by the stiffening 1 + dlnF/dlnRe), and the block's extremes. A loop of its own:
     // another store in the closure's loop above kept GCC from vectorising it (the fluid step
     // on the paper's bed cost 2.7 against 1.4 ms).
+    BlockExtremes e;
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i0 + k;
-      eps_[i] = eps_b[k];
-      limit_[i] = limit_table_(eps_b[k]) * p.mass[i] / K_[i];  // K > 0: F > 0
+      e.limit_at_rest = std::min(e.limit_at_rest, limit_table_(eps_b[k]) * p.mass[i] / K_[i]);
+      e.eps_lo = std::min(e.eps_lo, eps_b[k]);
+      e.eps_hi = std::max(e.eps_hi, eps_b[k]);
+      e.Re_hi = std::max(e.Re_hi, Re_b[k]);
     }
+    return e;
   }
 
   ExchangeLedger apply_forces(dem::Particles& p, const CellWeights& w,
@@ -139,11 +155,11 @@ class ClosureExchange final : public Exchange {
       L.drag_on_particles_y += B.drag_on_particles_y;
       L.pressure_on_particles_y += B.pressure_on_particles_y;
       L.min_relaxation_time = std::min(L.min_relaxation_time, B.min_relaxation_time);
-      L.min_coupling_limit = std::min(L.min_coupling_limit, B.min_coupling_limit);
       L.max_Re = std::max(L.max_Re, B.max_Re);
-      L.min_eps = std::min(L.min_eps, B.min_eps);
     }
-    L.min_coupling_limit /= stiffening_;
+    // From coefficients(), the same particles and coefficients.
+    L.min_coupling_limit = min_coupling_limit_;
+    L.min_eps = bed_.eps_lo;
     return L;
   }
 
@@ -152,7 +168,6 @@ class ClosureExchange final : public Exchange {
                               const CellFields& f) const {
     ExchangeLedger L;
     L.min_relaxation_time = std::numeric_limits<double>::infinity();
-    L.min_coupling_limit = std::numeric_limits<double>::infinity();
     w.with_uniform_slots([&](auto slots) {
     for (std::size_t i = i0; i < i1; ++i) {
       const double R = p.radius[i];
@@ -176,9 +191,7 @@ class ClosureExchange final : public Exchange {
       L.drag_on_particles_y += p.fy_ext[i] + Vdpdy;
       L.pressure_on_particles_y -= Vdpdy;
       if (K_[i] > 0) L.min_relaxation_time = std::min(L.min_relaxation_time, p.mass[i] / K_[i]);
-      L.min_coupling_limit = std::min(L.min_coupling_limit, limit_[i]);
       L.max_Re = std::max(L.max_Re, Re_[i]);
-      L.min_eps = std::min(L.min_eps, eps_[i]);
     }
     });
     return L;
@@ -193,11 +206,7 @@ class ClosureExchange final : public Exchange {
     return limit_table_(eps) * relaxation_time(eps, Re) / stiffening(eps, Re);
   }
 
-  double min_coupling_limit() const override {
-    double least = std::numeric_limits<double>::infinity();
-    for (double t : limit_) least = std::min(least, t);
-    return least / stiffening_;
-  }
+  double min_coupling_limit() const override { return min_coupling_limit_; }
 
  private:
   // The passes run over the weights' particle ranges: the weights must be those of p.
@@ -214,8 +223,10 @@ class ClosureExchange final : public Exchange {
   Closure closure_;
   theory::Material m_;
   CouplingLimitTable limit_table_;  // a*(eps) at this material's rho_f / rho_p
-  std::vector<double> K_, vx0_, vy0_, vz0_, Re_, eps_, limit_;  // limit_: a* m / K, at rest
-  double stiffening_ = 1.0;  // 1 + dlnF/dlnRe of the last coefficients(), the bed's bound
+  std::vector<double> K_, vx0_, vy0_, vz0_, Re_;
+  std::vector<BlockExtremes> block_extremes_;  // of each block of particles
+  BlockExtremes bed_;                          // over the bed, last coefficients()
+  double min_coupling_limit_ = std::numeric_limits<double>::infinity();  // [s]
   std::vector<ExchangeLedger> block_ledger_;  // the ledger of each block of particles
 };
 

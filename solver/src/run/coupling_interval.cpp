@@ -59,16 +59,18 @@ void CoupledRun::check_coupling(const coupling::ExchangeLedger& ledger) {
   summary_.min_coupling_limit = std::min(summary_.min_coupling_limit, ledger.min_coupling_limit);
   summary_.min_particle_voidage = std::min(summary_.min_particle_voidage, ledger.min_eps);
   summary_.max_particle_Re = std::max(summary_.max_particle_Re, ledger.max_Re);
-  // The closure beyond its stated validity: said once.
-  const auto& info = theory::closure_info(scene_.config().fluid.closure);
-  if (!closure_noted_ && (ledger.min_eps < info.eps_min || ledger.max_Re > info.Re_max)) {
-    closure_noted_ = true;
-    if (verbose_)
-      std::printf("[run] note: closure %s evaluated beyond its validity (eps in [%g, %g], Re <= "
-                  "%g) at t = %s s: least particle voidage %s, largest particle Re %s "
-                  "(summary.json: min_particle_voidage, max_particle_Re)\n",
-                  std::string(info.name).c_str(), info.eps_min, info.eps_max, info.Re_max,
-                  num(t_).c_str(), num(ledger.min_eps).c_str(), num(ledger.max_Re).c_str());
+  // The closure beyond its stated validity: said once (the registry looked up until then).
+  if (!closure_noted_) {
+    const auto& info = theory::closure_info(scene_.config().fluid.closure);
+    if (ledger.min_eps < info.eps_min || ledger.max_Re > info.Re_max) {
+      closure_noted_ = true;
+      if (verbose_)
+        std::printf("[run] note: closure %s evaluated beyond its validity (eps in [%g, %g], "
+                    "Re <= %g) at t = %s s: least particle voidage %s, largest particle Re %s "
+                    "(summary.json: min_particle_voidage, max_particle_Re)\n",
+                    std::string(info.name).c_str(), info.eps_min, info.eps_max, info.Re_max,
+                    num(t_).c_str(), num(ledger.min_eps).c_str(), num(ledger.max_Re).c_str());
+    }
   }
   if (adaptive_interval_) adapt_interval(last_fluid_.explicit_stable_dt, ledger.min_coupling_limit);
   summary_.max_coupling_number =
