@@ -1,5 +1,5 @@
 # Tests of the verification harness: scoring on synthetic inputs, and the quick suite end to end.
-add_executable(verify_tests main.cpp test_scoring.cpp)
+add_executable(verify_tests main.cpp test_scoring.cpp test_ensemble.cpp)
 target_link_libraries(verify_tests PRIVATE fluidbed_verification Catch2::Catch2)
 catch_discover_tests(verify_tests TEST_PREFIX "verify:")
 
