@@ -11,6 +11,7 @@
 #include "fluidbed/solver/scene.hpp"
 #include "fluidbed/theory/drag.hpp"
 
+#include "fluidbed/verification/campaign.hpp"
 #include "fluidbed/verification/executor.hpp"
 #include "fluidbed/verification/suites.hpp"
 
@@ -29,6 +30,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <memory>
 #include <string>
@@ -59,6 +61,8 @@ struct VerifyOptions {
   bool rescore = false;
   std::string pack_cache;      // a case process: the suite's packing cache (case_args)
   bool no_pack_cache = false;  // --no-pack-cache: every case packs its own bed
+  std::string seeds_text;          // --seeds: the realisations (campaign.hpp)
+  bool seeds_given = false;        // --seeds given (an empty text is refused, not ignored)
   std::string executor = "local";   // local | slurm
   v::SlurmOptions slurm;            // --partition, --time, --mem, --account, --sbatch-arg, --poll
 };
@@ -206,6 +210,254 @@ void write_theory(const fs::path& out, const json& runs, const std::string& clos
 /// Largest --jobs (cases at a time).
 constexpr int max_jobs = 1024;
 
+/// One realisation of a suite run: its seed (none: the scenes' or --set's), its folder (OUT,
+/// or OUT/seed-<s> with --seeds), the --set arguments of its cases and its task-name prefix.
+struct Realisation {
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string prefix;
+  json earlier_campaign;  // the run that produced the folder's cases, kept by --rescore
+};
+
+/// How the tasks ended, by task name: the count that failed to run, their log tails and their
+/// failure.json (outcome and message).
+struct Ended {
+  int failures_to_run = 0;
+  std::map<std::string, std::string> errors;
+  std::map<std::string, json> failures;
+};
+
+/// This invocation: its wall, its jobs, its executor's name, when it started.
+struct Invocation {
+  double wall_s = 0;
+  int jobs = 0;
+  std::string executor;
+  std::string started_utc;
+};
+
+/// --rescore and --resume: the folder must hold this suite's results, if any; returns the
+/// campaign of the run that produced them (null if none).
+json earlier_campaign_in(const VerifyOptions& o, const fs::path& dir) {
+  if (!o.rescore && !o.resume) return nullptr;
+  const fs::path rj = dir / "results.json";
+  if (!fs::exists(rj)) return nullptr;
+  json old;
+  try {
+    std::ifstream(rj) >> old;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("fluidbed verify: " + rj.string() + " is not readable JSON (" +
+                                e.what() + ")");
+  }
+  const std::string was = old.value("suite", std::string());
+  if (was != o.suite)
+    throw std::invalid_argument("fluidbed verify: " +
+                                std::string(o.rescore ? "--rescore" : "--resume") + " --suite " +
+                                o.suite + ": " + dir.string() + " holds suite '" + was +
+                                "'; give that suite or another --out");
+  return campaign_of(old);
+}
+
+/// The campaign of a realisation's results: the wall of the run that produced its cases. A
+/// rescore keeps the earlier run's; a resume adds its own wall to the earlier invocations' (wall_complete false where an
+/// interrupted invocation wrote no results.json, so its wall is not known); a fresh run is its
+/// own campaign.
+json campaign_for(const VerifyOptions& o, const json& earlier, const Invocation& inv) {
+  if (o.rescore) return earlier;
+  json campaign{{"wall_s", inv.wall_s}, {"commit", fluidbed::solver::commit()}, {"jobs", inv.jobs},
+                {"executor", inv.executor}, {"started_utc", inv.started_utc}, {"resumes", 0},
+                {"wall_complete", !o.resume}};
+  if (o.resume) {
+    const auto number_or = [&](const char* key, double fallback) {
+      return earlier.is_object() && earlier.contains(key) && earlier.at(key).is_number()
+                 ? earlier.at(key).get<double>()
+                 : fallback;
+    };
+    campaign["resumes"] = static_cast<int>(number_or("resumes", 0.0)) + 1;
+    if (earlier.is_object()) {
+      campaign["wall_s"] = number_or("wall_s", 0.0) + inv.wall_s;
+      campaign["started_utc"] = earlier.value("started_utc", json());
+      campaign["wall_complete"] = earlier.value("wall_complete", false);
+    }
+  }
+  return campaign;
+}
+
+/// Gathers one realisation's cases into its results.json (records scored, expectations
+/// applied, the aggregate records, the theory files) and returns it; `print` writes its table
+/// and summary line, else its summary line alone.
+json gather(const VerifyOptions& o, const std::vector<v::CaseSpec>& cases, const Realisation& real,
+            const Ended& ended, const Invocation& inv, bool print) {
+  const fs::path out = real.out;
+  std::vector<json> case_jsons;
+  std::map<std::string, json> by_name;
+  std::map<std::string, json> failures;  // by case name
+  json records = json::array(), runs = json::object(), extremes = json::array();
+  int failures_to_run = 0;
+  for (const auto& c : cases) {
+    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
+      continue;
+    const std::string task = real.prefix + c.name;
+    if (ended.failures.count(task)) failures[c.name] = ended.failures.at(task);
+    if (ended.errors.count(task)) ++failures_to_run;
+    const fs::path cj = out / "cases" / c.name / "case.json";
+    if (!fs::exists(cj)) {
+      const std::string scenario = v::scenario_name(c.kind);
+      records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
+                         {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
+                         {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},
+                         {"tolerance_reason", "the case must run"}, {"pass", false},
+                         {"expected", c.trade ? "info" : "pass"}, {"wall_s", nullptr},
+                         {"run_error", ended.errors.count(task) ? ended.errors.at(task)
+                                                                : std::string("no case.json")}});
+      continue;
+    }
+    json j;
+    std::ifstream(cj) >> j;
+    for (const auto& r : j.at("records")) records.push_back(r);
+    runs[c.name] = j.at("run");
+    if (j.contains("extreme")) extremes.push_back(j.at("extreme"));
+    by_name[c.name] = j;
+    case_jsons.push_back(j);
+  }
+  for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
+  std::set<std::string> regime_cases;
+  for (const auto& c : cases)
+    if (c.kind == v::Kind::regime) regime_cases.insert(c.name);
+  write_theory(out, runs, o.closure, regime_cases);
+  // A regression (an expected pass that fails, a scatter-limited record or an expected failure
+  // off its range) is an error; an expected failure that now passes is an improvement,
+  // reported so that its expectation can be updated.
+  int mismatches = 0, improvements = 0, passed = 0;
+  for (const auto& r : records) {
+    const bool pass = r.at("pass").get<bool>();
+    passed += pass;
+    if (v::is_regression(r)) ++mismatches;
+    if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
+  }
+  json res{{"schema_version", 1},  // reports/report_data.py validates against it
+           {"suite", o.suite},
+           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
+           {"commit", fluidbed::solver::commit()},
+           {"wall_s", inv.wall_s},
+           {"rescored", o.rescore},
+           {"campaign", campaign_for(o, real.earlier_campaign, inv)},
+           {"jobs", inv.jobs},
+           {"executor", inv.executor},
+           {"realisations", 1},
+           {"seed", real.seed ? json(*real.seed) : json()},
+           {"passed", passed},
+           {"records", records.size()},
+           {"unexpected_outcomes", mismatches},
+           {"improvements", improvements},
+           {"cases", records},
+           {"runs", runs}};
+  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, failures);
+  if (o.suite == "extremes") res["extremes"] = extremes;
+  std::ofstream(out / "results.json") << res.dump(2) << '\n';
+  if (print) {
+    std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");
+    for (const auto& r : records) {
+      auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
+      const std::string expected = r.at("expected").get<std::string>();
+      const char* note = expected == "info"                       ? " (informational: not scored)"
+                         : expected == "fail" && v::is_regression(r) ? " (OFF its expected-fail range)"
+                         : expected == "fail"                        ? " (expected fail, within its range)"
+                         : expected != "scatter"                     ? ""
+                         : v::is_regression(r)                       ? " (OFF its scatter range)"
+                                                    : " (scatter-limited: within its range)";
+      std::printf("%-52s %12.5g %12.5g %8.3g %8.3g %s%s\n", r.at("name").get<std::string>().c_str(),
+                  num("measured"), num("theory"), num("error"), num("tolerance"),
+                  r.at("pass").get<bool>() ? "pass" : "FAIL", note);
+    }
+  }
+  const std::string label =
+      real.seed ? "one realisation, particles.seed=" + std::to_string(*real.seed)
+                : std::string("one realisation");
+  const std::string who = real.prefix.empty() ? "" : real.prefix.substr(0, real.prefix.size() - 1) + ": ";
+  std::printf("[verify] %s%d of %zu records pass, %d regressions, %d expected failures now "
+              "pass, %d cases failed to run (%s); %.0f s wall; %s\n",
+              who.c_str(), passed, records.size(), mismatches, improvements,
+              failures_to_run, label.c_str(), inv.wall_s, (out / "results.json").c_str());
+  return res;
+}
+
+/// The confidence of the ensembles' intervals.
+constexpr double ensemble_confidence = 0.95;
+
+/// OUT/results.json of a --seeds run: the ensemble of every record over the realisations
+/// (campaign.hpp), printed with its mean, interval and verdict. Returns the regressions.
+int write_ensemble(const VerifyOptions& o, const std::vector<std::pair<std::uint64_t, json>>& per_seed,
+                   const Invocation& inv) {
+  const auto records = v::ensemble_records(per_seed, ensemble_confidence);
+  int regressions = 0, passed = 0, failed = 0, undecided = 0, improvements = 0;
+  json seeds = json::array(), folders = json::object();
+  for (const auto& [seed, res] : per_seed) {
+    seeds.push_back(seed);
+    folders[std::to_string(seed)] = v::seed_folder(seed);
+  }
+  for (const auto& r : records) {
+    const std::string verdict = r.at("verdict").get<std::string>();
+    passed += verdict == "pass";
+    failed += verdict == "fail";
+    undecided += verdict == "undecided";
+    regressions += v::is_ensemble_regression(r);
+    improvements += r.value("expected", std::string()) == "fail" && verdict == "pass";
+  }
+  json res{{"schema_version", 1},
+           {"suite", o.suite},
+           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
+           {"commit", fluidbed::solver::commit()},
+           {"wall_s", inv.wall_s},
+           {"rescored", o.rescore},
+           {"jobs", inv.jobs},
+           {"executor", inv.executor},
+           {"realisations", per_seed.size()},
+           {"seeds", seeds},
+           {"seed_folders", folders},
+           {"confidence", ensemble_confidence},
+           {"passed", passed},
+           {"failed", failed},
+           {"undecided", undecided},
+           {"records", records.size()},
+           {"unexpected_outcomes", regressions},
+           {"improvements", improvements},
+           {"cases", records}};
+  const fs::path rj = fs::path(o.out) / "results.json";
+  std::ofstream(rj) << res.dump(2) << '\n';
+  std::printf("\n%zu realisations (particles.seed %s), each record's deviation from theory d "
+              "(relative records: (m - t)/|t|) as its mean +- the %.0f %% interval:\n",
+              per_seed.size(), seeds.dump().c_str(), 100 * ensemble_confidence);
+  std::printf("%-50s %3s %12s %12s %21s %8s %s\n", "record", "n", "mean", "theory", "d +- interval",
+              "tol", "verdict");
+  for (const auto& r : records) {
+    auto num = [&](const json& j) { return j.is_number() ? j.get<double>() : NAN; };
+    const json& e = r.at("ensemble");
+    const json d = e.value("deviation", json::object());
+    char dev[64];
+    std::snprintf(dev, sizeof dev, "%+.3g +- %.2g", num(d.value("mean", json())),
+                  num(d.value("half_width", json())));
+    const std::string verdict = r.at("verdict").get<std::string>();
+    std::string note;
+    const int n_decide = e.at("n_to_decide").get<int>();
+    if (verdict == "undecided")
+      note = n_decide > 0 ? " (needs more realisations: about " + std::to_string(n_decide) + ")"
+                          : " (needs more realisations: the mean sits on the limit)";
+    if (v::is_ensemble_regression(r)) note += " REGRESSION";
+    else if (r.value("expected", std::string()) == "fail") note += " (expected fail)";
+    std::printf("%-50s %3d %12.5g %12.5g %21s %8.3g %s%s\n", r.at("name").get<std::string>().c_str(),
+                e.at("n").get<int>(), num(r.value("measured", json())),
+                num(r.value("theory", json())), dev, num(r.value("tolerance", json())),
+                verdict.c_str(), note.c_str());
+  }
+  std::printf("[verify] %zu records over %zu realisations: %d pass, %d fail, %d undecided; %d "
+              "regressions, %d expected failures now pass; %.0f s wall; %s\n",
+              records.size(), per_seed.size(), passed, failed, undecided, regressions,
+              improvements, inv.wall_s, rj.c_str());
+  return regressions;
+}
+
+
 int run_suite(const VerifyOptions& o) {
   const auto cases = v::suite_cases(o.suite);
   if (o.list) {
@@ -263,25 +515,31 @@ int run_suite(const VerifyOptions& o) {
       }
     }
   }
-  json earlier_campaign;  // the run that produced the folder's cases, kept by --rescore
-  if (o.rescore || o.resume) {  // the folder must hold this suite's results, if any
-    const fs::path rj = fs::path(o.out) / "results.json";
-    if (fs::exists(rj)) {
-      json old;
-      try {
-        std::ifstream(rj) >> old;
-      } catch (const std::exception& e) {
-        throw std::invalid_argument("fluidbed verify: " + rj.string() + " is not readable JSON (" +
-                                    e.what() + ")");
+  // The realisations: one (the scene's seed, or --set's) into OUT itself; with --seeds, each
+  // seed into OUT/seed-<s>/ with particles.seed=<s> after the other --set arguments.
+  std::vector<Realisation> reals;
+  if (!o.seeds_given) {
+    reals.push_back({std::nullopt, o.out, o.sets, ""});
+  } else {
+    const auto seeds = v::parse_seeds(o.seeds_text);
+    for (const auto& a : o.sets)
+      if (a.rfind("particles.seed=", 0) == 0)
+        throw std::invalid_argument("fluidbed verify: --set " + a + " with --seeds " +
+                                    o.seeds_text + ": give the seeds in one of them");
+    for (const auto s : seeds) {
+      Realisation r{s, o.out, o.sets, ""};
+      r.sets.push_back("particles.seed=" + std::to_string(s));
+      if (seeds.size() > 1) {
+        r.out = (fs::path(o.out) / v::seed_folder(s)).string();
+        r.prefix = v::seed_folder(s) + "/";
       }
-      const std::string was = old.value("suite", std::string());
-      if (was != o.suite)
-        throw std::invalid_argument("fluidbed verify: " + std::string(o.rescore ? "--rescore" : "--resume") +
-                                    " --suite " + o.suite + ": " + o.out + " holds suite '" + was +
-                                    "'; give that suite or another --out");
-      earlier_campaign = campaign_of(old);
+      reals.push_back(std::move(r));
     }
   }
+  const bool ensemble = reals.size() > 1;
+  for (auto& r : reals) r.earlier_campaign = earlier_campaign_in(o, r.out);
+  if (ensemble && (o.rescore || o.resume))
+    earlier_campaign_in(o, o.out);  // the ensemble's own results.json: the same suite
   const fs::path out = o.out;
   // Local cases run the running binary itself (/proc/self/exe: the same file even if it is
   // rebuilt meanwhile); Slurm tasks a copy of it in OUT/slurm/.
@@ -301,63 +559,73 @@ int run_suite(const VerifyOptions& o) {
     jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     executor = v::local_executor(self, jobs);
   }
-  fs::create_directories(out / "cases");
   VerifyOptions co = o;
   if (co.checkpoint_every < 0) co.checkpoint_every = o.suite == "paper" ? 600.0 : 0.0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started_utc = utc_now();
-  std::vector<const v::CaseSpec*> todo;
-  for (const auto& c : cases) {
-    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
-      continue;
-    const fs::path cj = out / "cases" / c.name / "case.json";
-    if (o.rescore && !fs::exists(cj)) continue;
-    if (o.resume && fs::exists(cj)) {
-      std::printf("[verify] %s: done earlier (resume), kept\n", c.name.c_str());
-      continue;
-    }
-    todo.push_back(&c);
-  }
-  {
-    std::vector<std::string> names;
-    for (const auto* c : todo) names.push_back(c->name);
-    executor->before_start(names);  // may refuse (Slurm tasks of an earlier run still live)
-  }
-  // A fresh run packs afresh: a cached bed is keyed by the commit, not by a changed working
-  // tree (a --resume keeps the cache with the checkpoints).
-  if (!o.resume && !o.rescore) fs::remove_all(out / "pack-cache");
-  for (const auto* c : todo) {
-    const fs::path dir = out / "cases" / c->name;
-    if (!o.rescore) {
-      fs::remove(dir / "case.json");
-      fs::remove(dir / "failure.json");
-    }
-    if (!o.resume && !o.rescore) {  // a fresh run: no checkpoint of an earlier one is kept
-      for (const char* f : {"case_state.json", "packed.ckpt", "packed.json", "checkpoint.json",
-                            "checkpoint.bin"})
-        fs::remove(dir / f);
-      fs::remove_all(dir / "checkpoint");
-      fs::remove_all(dir / "past");  // the past left for the cases that share it
-      fs::remove_all(dir / "past.tmp");
-    }
-  }
-  std::printf("[verify] suite %s: %zu cases to run, %s, output %s\n", o.suite.c_str(),
-              todo.size(), executor->describe().c_str(), out.c_str());
-  std::fflush(stdout);
+  auto selected = [&](const v::CaseSpec& c) {
+    return o.select.empty() || std::find(o.select.begin(), o.select.end(), c.name) != o.select.end();
+  };
   std::vector<v::CaseTask> tasks;
-  for (const auto* c : todo) {
-    const fs::path dir = out / "cases" / c->name;
-    fs::create_directories(dir);
-    v::CaseTask t{c->name, dir, case_args(co, c->name, dir), {}, {}};
-    if (!c->shares_past_with.empty()) {  // after the past it shares is there (the local pool)
-      t.after_task = c->shares_past_with;
-      t.after_file = out / "cases" / c->shares_past_with / "past" / "past.json";
+  std::map<std::string, fs::path> task_dir;  // task name -> its case folder
+  for (const auto& r : reals) {
+    const fs::path rout = r.out;
+    fs::create_directories(rout / "cases");
+    std::vector<const v::CaseSpec*> todo;
+    for (const auto& c : cases) {
+      if (!selected(c)) continue;
+      const fs::path cj = rout / "cases" / c.name / "case.json";
+      if (o.rescore && !fs::exists(cj)) continue;
+      if (o.resume && fs::exists(cj)) {
+        std::printf("[verify] %s%s: done earlier (resume), kept\n", r.prefix.c_str(), c.name.c_str());
+        continue;
+      }
+      todo.push_back(&c);
     }
-    tasks.push_back(std::move(t));
+    {
+      std::vector<std::string> names;
+      for (const auto* c : todo) names.push_back(r.prefix + c->name);
+      executor->before_start(names);  // may refuse (Slurm tasks of an earlier run still live)
+    }
+    // A fresh run packs afresh: a cached bed is keyed by the commit, not by a changed working
+    // tree (a --resume keeps the cache with the checkpoints).
+    if (!o.resume && !o.rescore) fs::remove_all(rout / "pack-cache");
+    for (const auto* c : todo) {
+      const fs::path dir = rout / "cases" / c->name;
+      if (!o.rescore) {
+        fs::remove(dir / "case.json");
+        fs::remove(dir / "failure.json");
+      }
+      if (!o.resume && !o.rescore) {  // a fresh run: no checkpoint of an earlier one is kept
+        for (const char* f : {"case_state.json", "packed.ckpt", "packed.json", "checkpoint.json",
+                              "checkpoint.bin"})
+          fs::remove(dir / f);
+        fs::remove_all(dir / "checkpoint");
+        fs::remove_all(dir / "past");  // the past left for the cases that share it
+        fs::remove_all(dir / "past.tmp");
+      }
+    }
+    VerifyOptions ro = co;
+    ro.out = r.out;
+    ro.sets = r.sets;
+    for (const auto* c : todo) {
+      const fs::path dir = rout / "cases" / c->name;
+      fs::create_directories(dir);
+      v::CaseTask t{r.prefix + c->name, dir, case_args(ro, c->name, dir), {}, {}};
+      if (!c->shares_past_with.empty()) {  // after the past it shares is there (the local pool)
+        t.after_task = r.prefix + c->shares_past_with;
+        t.after_file = rout / "cases" / c->shares_past_with / "past" / "past.json";
+      }
+      task_dir[t.name] = dir;
+      tasks.push_back(std::move(t));
+    }
   }
-  int failures_to_run = 0;
-  std::map<std::string, std::string> errors;  // log tails of the cases that failed to run
-  std::map<std::string, json> failures;       // their failure.json: outcome and message
+  std::printf("[verify] suite %s: %zu cases to run%s, %s, output %s\n", o.suite.c_str(),
+              tasks.size(),
+              ensemble ? (" (" + std::to_string(reals.size()) + " realisations)").c_str() : "",
+              executor->describe().c_str(), out.c_str());
+  std::fflush(stdout);
+  Ended ended;
   std::vector<std::string> running;
   executor->run(
       tasks,
@@ -369,10 +637,10 @@ int run_suite(const VerifyOptions& o) {
       [&](const v::TaskEnd& e) {
         running.erase(std::remove(running.begin(), running.end(), e.name), running.end());
         if (!e.ok) {
-          ++failures_to_run;
-          errors[e.name] = tail_of(out / "cases" / e.name / "log.txt");
-          const fs::path fj = out / "cases" / e.name / "failure.json";
-          if (fs::exists(fj)) std::ifstream(fj) >> failures[e.name];
+          ++ended.failures_to_run;
+          ended.errors[e.name] = tail_of(task_dir[e.name] / "log.txt");
+          const fs::path fj = task_dir[e.name] / "failure.json";
+          if (fs::exists(fj)) std::ifstream(fj) >> ended.failures[e.name];
         }
         std::printf("[verify] finished %s in %.0f s: %s\n", e.name.c_str(), e.wall_s,
                     e.ok ? "ok" : ("FAILED TO RUN (" + e.state + "; see its log.txt)").c_str());
@@ -380,118 +648,27 @@ int run_suite(const VerifyOptions& o) {
       },
       [&] {
         for (const auto& name : running) {
-          const auto line = last_line_with(out / "cases" / name / "log.txt", "[progress]");
+          const auto line = last_line_with(task_dir[name] / "log.txt", "[progress]");
           if (!line.empty()) std::printf("%s\n", line.c_str());
         }
         std::fflush(stdout);
       });
-  // Gather.
-  std::vector<json> case_jsons;
-  std::map<std::string, json> by_name;
-  json records = json::array(), runs = json::object(), extremes = json::array();
-  for (const auto& c : cases) {
-    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
-      continue;
-    const fs::path cj = out / "cases" / c.name / "case.json";
-    if (!fs::exists(cj)) {
-      const std::string scenario = v::scenario_name(c.kind);
-      records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
-                         {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
-                         {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},
-                         {"tolerance_reason", "the case must run"}, {"pass", false},
-                         {"expected", c.trade ? "info" : "pass"}, {"wall_s", nullptr},
-                         {"run_error", errors.count(c.name) ? errors[c.name] : "no case.json"}});
-      continue;
-    }
-    json j;
-    std::ifstream(cj) >> j;
-    for (const auto& r : j.at("records")) records.push_back(r);
-    runs[c.name] = j.at("run");
-    if (j.contains("extreme")) extremes.push_back(j.at("extreme"));
-    by_name[c.name] = j;
-    case_jsons.push_back(j);
-  }
-  for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
-  std::set<std::string> regime_cases;
-  for (const auto& c : cases)
-    if (c.kind == v::Kind::regime) regime_cases.insert(c.name);
-  write_theory(out, runs, o.closure, regime_cases);
-  // A regression (an expected pass that fails, a scatter-limited record or an expected failure
-  // off its range) is an error; an expected failure that now passes is an improvement,
-  // reported so that its expectation can be updated.
-  int mismatches = 0, improvements = 0, passed = 0;
-  for (const auto& r : records) {
-    const bool pass = r.at("pass").get<bool>();
-    passed += pass;
-    if (v::is_regression(r)) ++mismatches;
-    if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
-  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The campaign: the wall of the run that produced the cases. A rescore keeps the earlier
-  // run's; a resume adds its own wall to the earlier invocations' (wall_complete false where an
-  // interrupted invocation wrote no results.json, so its wall is not known); a fresh run is its
-  // own campaign.
-  json campaign;
-  if (o.rescore) {
-    campaign = earlier_campaign;
-  } else {
-    campaign = {{"wall_s", wall}, {"commit", fluidbed::solver::commit()}, {"jobs", jobs},
-                {"executor", executor->name()}, {"started_utc", started_utc}, {"resumes", 0},
-                {"wall_complete", !o.resume}};
-    if (o.resume) {
-      const auto number_or = [&](const char* key, double fallback) {
-        return earlier_campaign.is_object() && earlier_campaign.contains(key) &&
-                       earlier_campaign.at(key).is_number()
-                   ? earlier_campaign.at(key).get<double>()
-                   : fallback;
-      };
-      campaign["resumes"] = static_cast<int>(number_or("resumes", 0.0)) + 1;
-      if (earlier_campaign.is_object()) {
-        campaign["wall_s"] = number_or("wall_s", 0.0) + wall;
-        campaign["started_utc"] = earlier_campaign.value("started_utc", json());
-        campaign["wall_complete"] = earlier_campaign.value("wall_complete", false);
-      }
-    }
+  const Invocation inv{wall, jobs, executor->name(), started_utc};
+  std::vector<std::pair<std::uint64_t, json>> per_seed;
+  int mismatches = 0;
+  for (const auto& r : reals) {
+    const json res = gather(o, cases, r, ended, inv, !ensemble);
+    per_seed.emplace_back(r.seed.value_or(0), res);
+    mismatches += res.at("unexpected_outcomes").get<int>();
   }
-  json res{{"schema_version", 1},  // reports/report_data.py validates against it
-           {"suite", o.suite},
-           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
-           {"commit", fluidbed::solver::commit()},
-           {"wall_s", wall},
-           {"rescored", o.rescore},
-           {"campaign", campaign},
-           {"jobs", jobs},
-           {"executor", executor->name()},
-           {"passed", passed},
-           {"records", records.size()},
-           {"unexpected_outcomes", mismatches},
-           {"improvements", improvements},
-           {"cases", records},
-           {"runs", runs}};
-  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, failures);
-  if (o.suite == "extremes") res["extremes"] = extremes;
-  std::ofstream(out / "results.json") << res.dump(2) << '\n';
-  std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");
-  for (const auto& r : records) {
-    auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
-    const std::string expected = r.at("expected").get<std::string>();
-    const char* note = expected == "info"                       ? " (informational: not scored)"
-                       : expected == "fail" && v::is_regression(r) ? " (OFF its expected-fail range)"
-                       : expected == "fail"                        ? " (expected fail, within its range)"
-                       : expected != "scatter"                     ? ""
-                       : v::is_regression(r)                       ? " (OFF its scatter range)"
-                                                  : " (scatter-limited: within its range)";
-    std::printf("%-52s %12.5g %12.5g %8.3g %8.3g %s%s\n", r.at("name").get<std::string>().c_str(),
-                num("measured"), num("theory"), num("error"), num("tolerance"),
-                r.at("pass").get<bool>() ? "pass" : "FAIL", note);
+  if (!ensemble) {
+    // A trade run that does not start (a knob beyond a limit) is one of the study's results.
+    if (o.suite == "trade") return mismatches ? 1 : 0;
+    return ended.failures_to_run ? 2 : (mismatches ? 1 : 0);
   }
-  std::printf("[verify] %d of %zu records pass, %d regressions, %d expected failures now pass, "
-              "%d cases failed to run; %.0f s wall; %s\n",
-              passed, records.size(), mismatches, improvements, failures_to_run, wall,
-              (out / "results.json").c_str());
-  // A trade run that does not start (a knob beyond a limit) is one of the study's results.
-  if (o.suite == "trade") return mismatches ? 1 : 0;
-  return failures_to_run ? 2 : (mismatches ? 1 : 0);
+  const int regressions = write_ensemble(o, per_seed, inv);
+  return ended.failures_to_run ? 2 : (regressions ? 1 : 0);
 }
 
 }  // namespace
@@ -510,6 +687,10 @@ Subcommand verify_command() {
                            "KEY=VALUE on every case's scene, after the case's own settings "
                            "(repeatable; recorded in each run's overrides); case.U_pack=V and "
                            "case.t_drop=T set a plug-packing case's schedule (the suites' README)");
+            CLI::Option* seeds = sub.add_option("--seeds", o->seeds_text,
+                           "realisations: run every case at each particles.seed into "
+                           "OUT/seed-<s>/ and score each record by the 95 % interval of its "
+                           "mean: a count N (seeds 1 to N), A-B, or A,B,C (at most 64)");
             sub.add_option("--jobs", o->jobs, "cases at a time (default: the number of cores; slurm: the array's limit, default none)");
             sub.add_option("--checkpoint-every", o->checkpoint_every,
                            "wall seconds between checkpoints (default: paper 600, quick none)");
@@ -538,7 +719,10 @@ Subcommand verify_command() {
                            "slurm: seconds between squeue polls (default 10)");
             sub.add_option("--case", o->only_case, "(internal) run one case in this process")
                 ->group("");
-            return [o] { return o->only_case.empty() ? run_suite(*o) : run_one(*o); };
+            return [o, seeds] {
+              o->seeds_given = seeds->count() > 0;
+              return o->only_case.empty() ? run_suite(*o) : run_one(*o);
+            };
           }};
 }
 

@@ -39,3 +39,9 @@ add_test(NAME "cli:verify-errors"
 add_test(NAME "docs:equation-map-up-to-date"
          COMMAND ${FLUIDBED_PY} ${CMAKE_SOURCE_DIR}/ci/equation_map.py --check
                  ${CMAKE_SOURCE_DIR}/docs/equations.md)
+# `fluidbed verify --seeds 2` on one quick case: the per-seed folders, the ensemble records and
+# their verdicts recomputed independently, and a rescore that gives the same ensemble.
+add_test(NAME "cli:verify-seeds"
+         COMMAND ${FLUIDBED_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_verify_seeds.py $<TARGET_FILE:fluidbed>
+                 ${CMAKE_CURRENT_BINARY_DIR}/verify-seeds)
+set_tests_properties("cli:verify-seeds" PROPERTIES TIMEOUT 900 COST 300)

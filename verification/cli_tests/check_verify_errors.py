@@ -52,6 +52,18 @@ def main():
     expect_error("case-applies", ["--suite", "paper", "--only", "paper-water-0.9", "--set",
                                   "case.U_pack=0.3"],
                  "case paper-water-0.9 has no case.U_pack", "rain-down")
+    # --seeds (the realisations): empty, reversed, non-numeric, too many, a seed too large,
+    # and a second source of the seed
+    seeds_allowed = "allowed: a count N (seeds 1 to N), a range A-B, a list A,B,C"
+    for name, text, needle in [("seeds-empty", "", "--seeds '': empty"),
+                               ("seeds-reversed", "5-2", "--seeds 5-2: the range 5-2 is reversed"),
+                               ("seeds-text", "1,two", "'two' is not a non-negative integer"),
+                               ("seeds-many", "1-65", "more than 64 seeds"),
+                               ("seeds-large", "4294967296", "above the largest seed"),
+                               ("seeds-repeated", "1-3,2", "seed 2 is repeated")]:
+        expect_error(name, ["--suite", "quick", "--seeds", text], needle, seeds_allowed)
+    expect_error("seeds-and-set", ["--suite", "quick", "--seeds", "2", "--set",
+                                   "particles.seed=4"], "--set particles.seed=4 with --seeds 2")
     # the Slurm executor's options (checked before sbatch is looked for or anything submitted)
     expect_error("slurm-time", ["--suite", "quick", "--executor", "slurm", "--time", "1h"],
                  "--time 1h is not a Slurm time", "D-H:M:S")

@@ -13,7 +13,7 @@ set_tests_properties("verify:quick-suite" PROPERTIES TIMEOUT 1500 COST 1000)
 # The trade study's table (error against the finest run of each knob) on synthetic case files.
 add_executable(verify_studies_tests main.cpp test_trade_table.cpp test_suite_resume.cpp
                                     test_timed_schedule.cpp test_expectations.cpp
-                                    test_shared_past.cpp)
+                                    test_shared_past.cpp test_campaign.cpp)
 target_link_libraries(verify_studies_tests PRIVATE fluidbed_verify_suites Catch2::Catch2)
 catch_discover_tests(verify_studies_tests TEST_PREFIX "verify:")
 
