@@ -22,6 +22,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from gold import _num, load_results  # noqa: E402
+from stats import mean_sd, welch  # noqa: E402
 
 # Two-sided 95 % quantiles of Student's t by degrees of freedom (1-30); the normal beyond.
 T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
@@ -33,22 +34,6 @@ def t95(dof):
     """The quantile at the largest tabulated integer dof not above `dof` (conservative)."""
     k = max(1, int(math.floor(dof)))
     return T95[k - 1] if k <= len(T95) else 1.960
-
-
-def mean_sd(xs):
-    m = sum(xs) / len(xs)
-    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else 0.0
-    return m, sd
-
-
-def welch(a, b):
-    """(t, dof) of mean(b) - mean(a); None where both ensembles have no scatter."""
-    (ma, sa), (mb, sb) = mean_sd(a), mean_sd(b)
-    va, vb = sa * sa / len(a), sb * sb / len(b)
-    if va + vb == 0:
-        return None
-    den = (va * va / (len(a) - 1) if va else 0.0) + (vb * vb / (len(b) - 1) if vb else 0.0)
-    return (mb - ma) / math.sqrt(va + vb), (va + vb) ** 2 / den
 
 
 def tolerance_scale(rec):

@@ -1,8 +1,27 @@
 #!/usr/bin/env python3
-"""The gold record of a suite: every measured value of a blessed run, with its band.
+"""The gold record of a suite: every measured value of a blessed run, with its band, or (an
+ensemble gold) every record's realisations over several seeds.
 
     gold.py compare RESULTS_DIR [--gold FILE]         exit 1 when a record drifts off its band
     gold.py bless RESULTS_DIR --reason TEXT [--gold FILE]   write FILE from RESULTS_DIR
+    gold.py bless-ensemble SEEDS_DIR --reason TEXT [--gold FILE]   from a `verify --seeds` run
+
+Ensemble gold (schema 2; quick.json). A bed is chaotic: a change of the last bit is another
+realisation, and a record moves by its seed scatter. The gold holds each record's values at
+n >= 8 seeds (mean m, sample deviation s, the C++ ensemble verdict), and a run is compared
+with them as draws of the same population, at a false-alarm rate FALSE_ALARM per compared
+run over all N records together (Bonferroni: alpha = FALSE_ALARM / N per record, two-sided):
+  one realisation x: a regression where |x - m| > t_{1-alpha/2, n-1} s' sqrt(1 + 1/n) (the
+    prediction interval of a new draw);
+  k realisations (a --seeds run, mean x, deviation s_x): where |x - m| exceeds Welch's
+    critical difference at alpha.
+s' = max(s, SD_FLOOR x the record's tolerance scale): a record whose seeds agree (a
+deterministic value) is held to a hundredth of its tolerance, not to zero. Values must stay
+null where the gold's are null. Each record also holds what one realisation scores
+(one_seed: pass or fail where the prediction interval of its deviation from theory lies
+wholly inside or outside the tolerance, "either" where it straddles it: a scatter-limited
+record, which the quick suite's test then lets pass or fail). The smallest bias each record detects (half of the time) is
+the interval's half-width: `gold.py power GOLD` prints it at one and at five realisations.
 
 FILE defaults to verification/gold/<suite>.json. A drift fails even where pass/fail does not
 change: each record's measured value must lie within its band of the gold value, and a record
@@ -21,8 +40,14 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stats  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 BAND_FRACTION = 0.25  # of the record's tolerance
+FALSE_ALARM = 0.005  # ensemble gold: chance that a run of an unchanged solver is flagged at all
+SD_FLOOR = 0.01  # ensemble gold: the least spread, as a fraction of the tolerance scale
+POWER_SEEDS = 5  # ensemble gold: the realisations `power` quotes beside one
 
 
 def _num(x):
@@ -86,9 +111,193 @@ def bless(args):
     return 0
 
 
+def tolerance_scale(record):
+    """The record's tolerance in the units of its measured value (relative: tol |theory|;
+    absolute: tol; upper-bound: |theory|, the bound); None where it has none."""
+    kind, tol, theory = (record.get("error_kind", "relative"), record.get("tolerance"),
+                         record.get("theory"))
+    if kind in ("relative", "outcome") and _num(tol) and _num(theory) and tol * theory != 0:
+        return abs(tol * theory)
+    if kind == "absolute" and _num(tol) and tol > 0:
+        return tol
+    if kind == "upper-bound" and _num(theory) and theory != 0:
+        return abs(theory)
+    return None
+
+
+def _values(xs):
+    return [x for x in xs if _num(x)]
+
+
+def deviation(record, measured, theory):
+    """A realisation's deviation from its theory in the record's terms (the C++ ensemble's):
+    (m - t)/|t| relative, m - t absolute or against an upper bound; None where not numeric."""
+    kind = record.get("error_kind", "relative")
+    if not (_num(measured) and _num(theory)):
+        return None
+    if kind == "relative":
+        return (measured - theory) / abs(theory) if theory else None
+    return measured - theory if kind in ("absolute", "upper-bound") else None
+
+
+def one_seed_outcome(g, alpha):
+    """What one new realisation of the record scores: "pass" or "fail" where the prediction
+    interval of its deviation (at alpha) lies wholly inside or outside the acceptance, "either"
+    where it straddles a limit (a scatter-limited record: one seed passes or fails by chance);
+    None where the record is not scored on a deviation (an outcome, a null value)."""
+    devs = g["deviations"]
+    if not devs or any(d is None for d in devs) or len(devs) < 2:
+        return None
+    m, sd = stats.mean_sd(devs)
+    kind, tol = g.get("error_kind"), g.get("tolerance")
+    floor = SD_FLOOR * (tol if kind != "upper-bound" and _num(tol) and tol > 0 else max(abs(m), 1e-12))
+    h = stats.prediction_half_width(max(sd, floor), len(devs), alpha)
+    lo, hi = m - h, m + h
+    if kind == "upper-bound":
+        return "pass" if hi < 0 else ("fail" if lo >= 0 else "either")
+    if not _num(tol):
+        return None
+    if -tol <= lo and hi <= tol:
+        return "pass"
+    if hi < -tol or lo > tol:
+        return "fail"
+    return "either"
+
+
+def bless_ensemble(args):
+    res = load_results(args.dir)
+    if res.get("realisations", 1) < 2 or "seeds" not in res:
+        print(f"gold: {args.dir}/results.json is not a --seeds run (realisations "
+              f"{res.get('realisations', 1)}); bless-ensemble needs one with 8 or more")
+        return 2
+    records = {}
+    for r in res.get("cases", []):
+        e = r.get("ensemble", {})
+        vals = e.get("measured", [])
+        num = _values(vals)
+        scale = tolerance_scale(r)
+        m, sd = stats.mean_sd(num) if num else (None, None)
+        floor = SD_FLOOR * scale if scale else (1e-9 * max(1.0, abs(m)) if num else None)
+        devs = [deviation(r, x, t) for x, t in zip(vals, e.get("theory", []))]
+        records[r["name"]] = {
+            "n": len(vals), "seeds": e.get("seeds"), "values": vals, "mean": m, "sd": sd,
+            "deviations": devs, "one_seed": None,
+            "sd_floor": floor, "tolerance_scale": scale, "error_kind": r.get("error_kind"),
+            "theory": r.get("theory"), "tolerance": r.get("tolerance"),
+            "verdict": r.get("verdict"), "n_to_decide": e.get("n_to_decide"),
+            "measured_everywhere": len(num) == len(vals), "measured_nowhere": not num}
+    alpha = FALSE_ALARM / max(1, sum(1 for g in records.values() if not g["measured_nowhere"]))
+    for name, g in records.items():
+        g["one_seed"] = one_seed_outcome(g, alpha)
+    gold = {"schema_version": 2, "kind": "ensemble", "suite": res.get("suite"),
+            "commit": res.get("commit"), "blessed": datetime.date.today().isoformat(),
+            "reason": args.reason, "seeds": res.get("seeds"), "false_alarm": FALSE_ALARM,
+            "sd_floor_fraction": SD_FLOOR,
+            "rule": __doc__.split("Ensemble gold (schema 2; quick.json). ")[1].split("\n\n")[0]
+            .replace("\n", " "), "records": records}
+    path = gold_path(res.get("suite"), args.gold)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(gold, f, indent=2, sort_keys=True)
+        f.write("\n")
+    print(f"gold: blessed the ensembles of {len(records)} records of suite {gold['suite']} over "
+          f"seeds {gold['seeds']} at commit {gold['commit']} into {path}: {args.reason}")
+    return 0
+
+
+def _alpha(gold):
+    numeric = sum(1 for g in gold["records"].values() if not g.get("measured_nowhere"))
+    return gold.get("false_alarm", FALSE_ALARM) / max(1, numeric)
+
+
+def _sd_used(g):
+    return max(g["sd"] or 0.0, g["sd_floor"] or 0.0)
+
+
+def ensemble_critical(g, alpha, k=1, sd_new=None):
+    """The largest |mean of k new realisations - gold mean| that is not a regression."""
+    s = _sd_used(g)
+    if k <= 1:
+        return stats.prediction_half_width(s, g["n"], alpha)
+    return stats.mean_test_half_width(s, g["n"], max(sd_new or 0.0, g["sd_floor"] or 0.0), k,
+                                      alpha)
+
+
+def compare_ensemble(results, gold, subset=False):
+    """Problems of a results object (one realisation, or a --seeds ensemble) against an
+    ensemble gold (the module's rule)."""
+    problems = []
+    now = {r["name"]: r for r in results.get("cases", [])}
+    for name in sorted(set(gold["records"]) - set(now)):
+        if not subset:
+            problems.append(f"{name}: in the gold record, absent now")
+    for name in sorted(set(now) - set(gold["records"])):
+        problems.append(f"{name}: new, not in the gold record (re-bless to add it)")
+    alpha = _alpha(gold)
+    k_run = results.get("realisations", 1)
+    for name, g in gold["records"].items():
+        r = now.get(name)
+        if r is None:
+            continue
+        vals = r.get("ensemble", {}).get("measured") if k_run > 1 else [r.get("measured")]
+        num = _values(vals or [])
+        if g.get("measured_nowhere"):
+            if num:
+                problems.append(f"{name}: measured {num}, null at every gold seed")
+            continue
+        if len(num) < len(vals or [None]):
+            if g.get("measured_everywhere"):
+                problems.append(f"{name}: not measured now ({vals}), measured at every gold seed")
+            continue
+        m_now, sd_now = stats.mean_sd(num)
+        crit = ensemble_critical(g, alpha, len(num), sd_now)
+        if abs(m_now - g["mean"]) > crit:
+            what = "measured" if len(num) == 1 else f"mean of {len(num)} realisations"
+            problems.append(
+                f"{name}: {what} {m_now:.6g} is off the gold ensemble {g['mean']:.6g} "
+                f"(n {g['n']}, sd {g['sd']:.3g}) by {abs(m_now - g['mean']):.3g}, beyond "
+                f"{crit:.3g} (false-alarm rate {alpha:.2g} per record)")
+    return problems
+
+
+def seeds_note(results, gold):
+    """A line where the run's realisations overlap the gold's seeds or differ from them."""
+    gs = set(gold.get("seeds") or [])
+    rs = results.get("seeds") or ([results["seed"]] if results.get("seed") is not None else [])
+    if not rs:
+        return "the run's seed is not recorded (the scenes' own, seed 1 unless --set)"
+    same = sorted(set(rs) & gs)
+    if same:
+        return (f"the run's seeds {sorted(rs)} include gold seeds {same}: an unchanged solver "
+                f"repeats those values, so they are no independent draw")
+    return f"the run's seeds {sorted(rs)} are not among the gold's {sorted(gs)}: independent draws"
+
+
+def power(args):
+    with open(args.gold, encoding="utf-8") as f:
+        gold = json.load(f)
+    alpha = _alpha(gold)
+    print(f"{args.gold}: {len(gold['records'])} records, seeds {gold.get('seeds')}, "
+          f"false-alarm rate {gold.get('false_alarm')} per run ({alpha:.2g} per record)")
+    print(f"{'record':52s} {'n':>3s} {'sd':>10s} {'sd/tol':>7s} {'bias@1':>9s} "
+          f"{'/tol':>6s} {'bias@' + str(POWER_SEEDS):>9s} {'/tol':>6s} verdict")
+    for name, g in sorted(gold["records"].items()):
+        if g.get("measured_nowhere") or not g.get("measured_everywhere"):
+            print(f"{name:52s} {g['n']:3d}  (not measured at every seed: compared as null or skipped)")
+            continue
+        b1 = ensemble_critical(g, alpha, 1)
+        bk = ensemble_critical(g, alpha, POWER_SEEDS, g["sd"])
+        sc = g.get("tolerance_scale")
+        rel = (lambda x: f"{x / sc:6.2f}") if sc else (lambda x: "     -")
+        print(f"{name:52s} {g['n']:3d} {g['sd']:10.3g} {rel(g['sd'])} {b1:9.3g} {rel(b1)} "
+              f"{bk:9.3g} {rel(bk)} {g.get('verdict')}")
+    return 0
+
+
 def compare(results, gold, subset=False):
     """Problems (text) of a results object against a gold object. subset: the results hold
     some of the suite's cases only (a reduced run); gold records absent from them are skipped."""
+    if gold.get("schema_version") == 2:
+        return compare_ensemble(results, gold, subset)
     problems = []
     now = {r["name"]: r for r in results.get("cases", [])}
     for name in sorted(set(gold["records"]) - set(now)):
@@ -124,9 +333,15 @@ def compare_cmd(args):
     problems = compare(res, gold, args.subset)
     for p in problems:
         print("GOLD DRIFT:", p)
+    if gold.get("schema_version") == 2:
+        print("gold: " + seeds_note(res, gold))
     print(f"gold ({path}, blessed {gold.get('blessed')} at {gold.get('commit')}: "
           f"{gold.get('reason')}): {len(gold['records'])} records, {len(problems)} off their band")
-    if problems:
+    if problems and gold.get("schema_version") == 2:
+        print("If the change is intended: run the suite at the gold's seeds (fluidbed verify "
+              f"--seeds {','.join(str(x) for x in gold.get('seeds') or [])} --out DIR) and /usr/bin/python3 "
+              "verification/gold/gold.py bless-ensemble DIR --reason '...'")
+    elif problems:
         print("If the change is intended: /usr/bin/python3 verification/gold/gold.py bless "
               f"{args.dir} --reason '...'")
     return 1 if problems else 0
@@ -144,8 +359,15 @@ def main(argv=None):
     b.add_argument("dir")
     b.add_argument("--reason", required=True)
     b.add_argument("--gold")
+    e = sub.add_parser("bless-ensemble")
+    e.add_argument("dir")
+    e.add_argument("--reason", required=True)
+    e.add_argument("--gold")
+    pw = sub.add_parser("power")
+    pw.add_argument("gold")
     args = ap.parse_args(argv)
-    return compare_cmd(args) if args.cmd == "compare" else bless(args)
+    return {"compare": compare_cmd, "bless": bless, "bless-ensemble": bless_ensemble,
+            "power": power}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -46,3 +46,7 @@ add_test(NAME "verify:gold-compare"
 add_test(NAME "verify:paper-gold-rescore"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/rescore_paper.py
                  $<TARGET_FILE:fluidbed>)
+# Student's t, the prediction interval and Welch's test of the ensemble gold (gold/stats.py)
+# against the t tables.
+add_test(NAME "verify:gold-stats"
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_stats.py)
