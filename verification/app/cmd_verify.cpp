@@ -519,7 +519,7 @@ int run_suite(const VerifyOptions& o) {
   // seed into OUT/seed-<s>/ with particles.seed=<s> after the other --set arguments.
   std::vector<Realisation> reals;
   if (!o.seeds_given) {
-    reals.push_back({std::nullopt, o.out, o.sets, ""});
+    reals.push_back({std::nullopt, o.out, o.sets, "", nullptr});
   } else {
     const auto seeds = v::parse_seeds(o.seeds_text);
     for (const auto& a : o.sets)
@@ -527,7 +527,7 @@ int run_suite(const VerifyOptions& o) {
         throw std::invalid_argument("fluidbed verify: --set " + a + " with --seeds " +
                                     o.seeds_text + ": give the seeds in one of them");
     for (const auto s : seeds) {
-      Realisation r{s, o.out, o.sets, ""};
+      Realisation r{s, o.out, o.sets, "", nullptr};
       r.sets.push_back("particles.seed=" + std::to_string(s));
       if (seeds.size() > 1) {
         r.out = (fs::path(o.out) / v::seed_folder(s)).string();

@@ -7,6 +7,7 @@ incomplete beta function, evaluated by its continued fraction (modified Lentz; N
 Recipes 3rd ed., Sec. 6.4). Quantiles by bisection. test_stats.py checks them against the
 t tables.
 """
+import functools
 import math
 
 
@@ -54,6 +55,7 @@ def t_cdf(t, dof):
     return 1.0 - tail if t >= 0 else tail
 
 
+@functools.lru_cache(maxsize=4096)
 def t_quantile(p, dof):
     """The p-quantile of Student's t (0 < p < 1, dof > 0)."""
     if not 0.0 < p < 1.0 or not dof > 0:

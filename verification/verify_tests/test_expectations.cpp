@@ -8,6 +8,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace v = fluidbed::verification;
@@ -73,4 +76,75 @@ TEST_CASE("a scatter-limited record is held to its realisations' range, pass or 
   json passing_outside = record(0.5227, true);  // a pass off the range is a drift: regression
   v::apply_expectation(e, passing_outside);
   CHECK(v::is_regression(passing_outside));
+}
+
+// The expectations file (verification/gold/expectations.json, expectations.hpp): its entries
+// compose the same ranges and reasons as the helpers; bad entries are refused naming the key;
+// every entry names a case of its suite (or an aggregate: <group>-fit, <group>-transition), a
+// registered closure, and a quantity that case's kind records.
+#include "fluidbed/theory/drag.hpp"
+#include "fluidbed/verification/expectations.hpp"
+
+#include <set>
+
+TEST_CASE("expectations file: entries compose ranges and reasons, bad entries are refused",
+          "[expect]") {
+  const auto rows = v::parse_expectations(R"J({"expectations": [
+      {"suite": "quick", "owner": "c", "quantity": "q", "closure": "ergun", "kind": "scatter",
+       "realisations": [1.0, 2.0], "runs": "seeds 1-2", "where": " (f.json)", "why": "W."},
+      {"suite": "*", "owner": "g-fit", "quantity": "q", "closure": "difelice", "kind": "fail",
+       "range": [0.2, 0.25], "cause": "a cause"}]})J",
+                                          "t.json");
+  REQUIRE(rows.size() == 2);
+  const auto& s = rows[0].expectation;
+  CHECK(s.pass);
+  CHECK(s.range->first == Approx(0.5));  // [1, 2] widened by 0.5 on each side
+  CHECK(s.range->second == Approx(2.5));
+  CHECK(s.reason == v::scatter_by_realisations("q", "ergun", {1.0, 2.0}, "seeds 1-2", " (f.json)",
+                                               "W.").reason);
+  CHECK_FALSE(rows[1].expectation.pass);
+  CHECK(rows[1].expectation.reason ==
+        v::bounded_failure("q", "difelice", 0.2, 0.25, "a cause").reason);
+  const std::string head = R"({"expectations": [{"suite": "quick", "owner": "c", "quantity": "q", )";
+  struct Bad { const char* body; const char* needle; };
+  for (const Bad b : {Bad{R"("kind": "scatter", "runs": "r", "why": "w"}]})", "needs 'realisations'"},
+                      Bad{R"("kind": "fail", "cause": "c"}]})", "needs 'range' or 'realisations'"},
+                      Bad{R"("kind": "fail", "range": [2, 1], "cause": "c"}]})", "low <= high"},
+                      Bad{R"("kind": "maybe"}]})", "kind 'maybe' is not one of: scatter, fail"},
+                      Bad{R"("kind": "fail", "range": [1, 2], "cause": "c", "seeds": 3}]})",
+                          "unknown key 'seeds'"},
+                      Bad{R"("kind": "fail", "range": [1, "x"], "cause": "c"}]})", "not a number"}}) {
+    INFO(b.body);
+    CHECK_THROWS_WITH(v::parse_expectations(head + b.body, "t.json"),
+                      Catch::Contains("t.json: expectations[0]") && Catch::Contains(b.needle));
+  }
+  CHECK_THROWS_WITH(v::parse_expectations("{", "t.json"), Catch::Contains("not readable JSON"));
+}
+
+TEST_CASE("expectations file: every entry names a case of its suite, a closure, a quantity",
+          "[expect]") {
+  std::set<std::string> closures;
+  for (const auto& c : fluidbed::theory::closure_list()) closures.insert(std::string(c.name));
+  const std::set<std::string> suites{"quick", "paper", "trade", "extremes", "rain-down-study"};
+  std::map<std::string, std::set<std::string>> cases;  // suite -> case names
+  for (const auto& s : suites)
+    for (const auto& c : v::suite_cases(s)) cases[s].insert(c.name);
+  std::ifstream in(v::gold_dir() / "expectations.json");
+  REQUIRE(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto rows = v::parse_expectations(ss.str(), "expectations.json");
+  CHECK(rows.size() >= 1);
+  auto ends_with = [](const std::string& s, const std::string& t) {
+    return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+  };
+  for (const auto& r : rows) {
+    INFO(r.suite << " " << r.owner << " " << r.expectation.quantity << " " << r.expectation.closure);
+    if (r.suite == "*")
+      CHECK((ends_with(r.owner, "-fit") || ends_with(r.owner, "-transition")));
+    else
+      CHECK(cases[r.suite].count(r.owner) == 1);
+    CHECK(closures.count(r.expectation.closure) == 1);
+    CHECK_FALSE(r.expectation.quantity.empty());
+  }
 }

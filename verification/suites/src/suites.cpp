@@ -4,6 +4,8 @@
 #include "fluidbed/theory/format.hpp"
 #include "fluidbed/verification/suites.hpp"
 
+#include "fluidbed/verification/expectations.hpp"
+
 #include "fluidbed/solver/coupled_run.hpp"
 #include "fluidbed/solver/scene.hpp"
 #include "fluidbed/theory/constants.hpp"
@@ -256,23 +258,6 @@ CaseSpec alumina_curve_case() {
       "measure, about a quarter diameter over a bed 60 d high (+-0.0025 in eps), and "
       "d ln(dp)/d eps ~ -10 on the packed line; 1 % on the plateau: the fluidized bed "
       "carries its weight by drag; the side walls carry ~0.1 % (measured 0.05 %)";
-  c.expected = {
-      // Seeds 1-3 of 54300b2's solver (verification/gold/quick-seeds.json), at the holds timed
-      // to the bed (hold_down 0.12 s on Di Felice).
-      scatter_limited("levels-settled", {0.00256928, 0.0127128, 0.0282258},
-                      "The re-packing level of this 1200-particle walled bed, held 0.12 s "
-                      "(timed to its fill, timed_curve), settles to 0.005 in one of three "
-                      "realisations (seeds 2-3: 0.013 and 0.028)."),
-      scatter_limited("packed-slope-up", {4788.23, 4683.89, 4904.41},
-                      "The packed line's slope moves with how the small bed packed: 2.6, 2.1 "
-                      "and 3.1 % from the PBM's at each seed's own eps0."),
-      scatter_limited("u-mf-down", {0.00407011, 0.0039922, 0.00384887},
-                      "The re-packed bed's u_mf moves with how it packed again: 2.5, 2.6 and "
-                      "2.2 % from the PBM's over the three seeds."),
-      scatter_limited("u-mf-up", {0.00417369, 0.00429185, 0.00408699},
-                      "The rising branch's u_mf is where the packed line meets the plateau, "
-                      "and the packed line of the small bed moves with its packing: 2.9, 2.9 "
-                      "and 3.7 % from the PBM's over the same seeds.")};
   return c;
 }
 
@@ -284,225 +269,6 @@ using namespace detail;
 
 
 // ------------------------------------------------------------------------------ quick suite
-
-/// The quick suite's records that a closure other than the scenes' Di Felice fails, per
-/// closure: a bounded failure with its cause, or its own seeds' scatter range. Measured at
-/// seed 1 with every closure (verification/gold/closures.json); a record not listed passes.
-/// Rows: {case name (an aggregate's: rain-down-fit, alumina-2d-transition), expectation}.
-std::vector<std::pair<std::string, Expectation>> build_closure_expectations() {
-  // Beetstra's PBM is marginal for this alumina: u_K/u_D peaks at 1.0005 (eps 0.672), so its
-  // u_mb = 12.3 mm/s moves by several % with any change of the bed; the 12 mm/s run bubbles.
-  const std::string marginal =
-      "Beetstra's PBM barely reaches u_K = u_D (max u_K/u_D = 1.0005 at eps 0.672): its u_mb "
-      "is 12.3 mm/s, 2.5 % above alumina-2d-12.0, which bubbles (4 rising tracks in 0.3 s, "
-      "with the noise floor); a stability margin that thin does not place u_mb to 2.5 %";
-  // The 2D glass bed at 4 mm/s against the same bed as a 1D periodic column (600 particles,
-  // kernel voidage, 8 s at 4 mm/s, mean over [6.5, 8] s; runs of 2026-12-16).
-  auto two_d = [](const std::string& one_d) {
-    return "the 2D bed at eps 0.70-0.74 is denser than the PBM's uniform state, the 1D column "
-           "is not: at 4 mm/s a 1D periodic column of 600 particles read " + one_d +
-           "; Beetstra's 2D bed without its side walls (periodic) read 0.740, as with them "
-           "(0.739). The deficit comes with the 2D bed's lateral structure (cell spread "
-           "0.07-0.08), not with the walls, and grows with the expansion (Di Felice's 2D bed "
-           "at 0.68 passes)";
-  };
-  // The small walled alumina bed's packed line moves with its packing (as Di Felice's, whose
-  // u-mf-up scatters): Ergun's and Rong's seeds 1-3 straddle the 3 % of three records.
-  const std::string packed_line =
-      "The packed line of the 1200-particle walled bed moves with its packing: its slope and "
-      "both u_mf readings cross the 3 % from one seed to the next.";
-  const std::string same_as_ergun =
-      " Gidaspow is Ergun below eps 0.8, which this bed never reaches: its seed 1 reads "
-      "Ergun's to 2 %, and Ergun's seeds are its range.";
-  // Seeds 1-3 of curve-alumina's packed-slope-up [Pa s/m], u-mf-up and u-mf-down [m/s].
-  std::vector<std::pair<std::string, Expectation>> rows;
-  using Seeds = std::initializer_list<double>;
-  auto packed_line_rows = [&](const std::string& closure, const std::string& why, Seeds slope,
-                              Seeds u_mf_up, Seeds u_mf_down) {
-    rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", slope, why, closure)});
-    rows.push_back({"curve-alumina", scatter_limited("u-mf-up", u_mf_up, why, closure)});
-    rows.push_back({"curve-alumina", scatter_limited("u-mf-down", u_mf_down, why, closure)});
-  };
-  for (const auto& [closure, why] : {std::pair{"ergun", packed_line},
-                                     std::pair{"gidaspow", packed_line + same_as_ergun}})
-    packed_line_rows(closure, why, {6019.4, 5757.2, 6385.3}, {0.0033485, 0.0035225, 0.0031662},
-                     {0.0033248, 0.0034852, 0.0031771});
-  packed_line_rows("rong", packed_line, {5607.0, 5362.6, 5949.8},
-                   {0.0035652, 0.0037425, 0.003369}, {0.0036551, 0.0035678, 0.0033422});
-  // Beetstra's and Wen-Yu's curve-alumina at seeds 1-3 of the current solver (seed 1 the
-  // closure sweep of 2026-12-22, seeds 2-3 760ef2a's binary): only the records whose seeds
-  // straddle the tolerance get a scatter row; Beetstra's u-mf-up fails at all three.
-  rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", {7178.5988, 7049.2223, 7314.6217},
-                                                   packed_line, "beetstra")});
-  rows.push_back({"curve-alumina", scatter_limited("u-mf-down", {0.0027435955, 0.0028293553, 0.0026981251},
-                                                   packed_line, "beetstra")});
-  rows.push_back(
-      {"curve-alumina",
-       bounded_by_realisations(
-           "u-mf-up", "beetstra", {0.0028156737, 0.0028813963, 0.0027677017},
-           "the rising branch's u_mf is the plateau over the packed line's slope, and at seeds 1-3 "
-           "Beetstra's packed slope reads 3.0, 2.5 and 3.4 % below its PBM's (the small walled "
-           "bed's packed line moving with its packing, as Di Felice's 2.6, 2.1 and 3.1 %) while "
-           "its plateau reads 0.5, 1.0 and 0.7 % above the bed's weight: the two add to the "
-           "measured +3.6, +3.6 and +4.2 % (Di Felice's seeds read +2.9 to +3.7 %, "
-           "scatter-limited)")});
-  rows.push_back({"curve-alumina", scatter_limited("packed-slope-up", {4712.5085, 4610.0074, 4826.7639},
-                                                   packed_line, "wen-yu")});
-  rows.push_back({"curve-alumina", scatter_limited("u-mf-up", {0.0042622851, 0.0043865542, 0.0041755118},
-                                                   packed_line, "wen-yu")});
-  rows.push_back({"curve-alumina",
-                  scatter_limited("levels-settled", {0.0091388272, 0.0420176228, 0.0017918329},
-                                  "The re-packing level of this 1200-particle walled bed settles to "
-                                  "0.005 in one realisation of three, as Di Felice's (0.0026, "
-                                  "0.013 and 0.028).", "wen-yu")});
-  // Ergun's 2D glass bed at 4 mm/s and its fall after the step to 0.9 mm/s: seeds 1-3 of the
-  // current solver (as above); Gidaspow is Ergun below eps 0.8 and its seed 1 reads Ergun's
-  // fall to the last bit.
-  rows.push_back(
-      {"glass-2d-4.0",
-       scatter_limited("steady-voidage", {0.70625342, 0.70213955, 0.70891165},
-                       "The 2D bed at 4 mm/s reads below the PBM's uniform eps_eq with its lateral "
-                       "structure, as Gidaspow's (Ergun's drag below eps 0.8; bounded at [0.69, "
-                       "0.72] by its 1D column's 0.735 against 0.7225), Beetstra's and Rong's: "
-                       "Ergun's seeds read -2.25, -2.82 and -1.89 %.", "ergun")});
-  const std::string ergun_fall =
-      "The fall after the step sits on the 5 % tolerance: seeds 1-3 read 5.0, 5.4 and 4.7 % "
-      "slow. The same bed of 600 particles (half the height) reads -0.2705 and -0.2898 mm/s at "
-      "seeds 1-2, no faster, so under Ergun the tall-bed fall that Beetstra shows is not resolved "
-      "at these heights (closure-probes/step-0.9-height).";
-  const std::vector<double> ergun_fall_seeds{-0.28490537e-3, -0.28370162e-3, -0.28593440e-3};
-  rows.push_back({"glass-step-0.9",
-                  scatter_by_realisations("surface-speed-from-steady", "ergun", ergun_fall_seeds,
-                                          "seeds 1-3 of ergun", "", ergun_fall)});
-  rows.push_back(
-      {"glass-step-0.9",
-       scatter_by_realisations("surface-speed-from-steady", "gidaspow", ergun_fall_seeds,
-                               "Ergun's seeds 1-3", "",
-                               ergun_fall + " Gidaspow is Ergun below eps 0.8, which this bed "
-                               "does not reach: its seed 1 reads Ergun's to the last bit.")});
-  // The rain-down's intercept under Beetstra and Rong: seed 1 of db4892f's closure sweep (an
-  // older solver) and seeds 1-3 of 1ab0048's tree (closure-probes/rain-down-viscosity; seed 1
-  // is the sweep of 2026-12-22's), whose probe also holds the runs of the cause.
-  const std::string drag_magnitude =
-      "The DEM's rain-down depends on the drag's magnitude at the plug, which Eq. (8) leaves out "
-      "(closure-probes/rain-down-viscosity: under Di Felice 2 mu reads 22.7-23.8 mm/s, mu/2 "
-      "37.3-39.0, Table 2's mu 32.2-37.5, mean 35.0). ";
-  // Beetstra's fall after the step to 0.9 mm/s against the bed's height: seeds 1-3 of this
-  // record on the current solver (seed 1 the closure sweep of 2026-12-22, seeds 2-3 bf534ec's
-  // tree), and closure-probes/step-0.9-height.
-  const std::string beetstra_tall_fall =
-      "the bed's height, as for the paper's bed under Di Felice (paper_tall_fall_cause): the same "
-      "case with 600, 1200 and 2400 particles (the height doubling, the width and cells kept) "
-      "falls at -0.287 (mean of seeds 1-4), -0.275 (seeds 1-3) and -0.213 mm/s (seeds 1-2) "
-      "under Beetstra, and at -0.300 (1200, seeds 1-3) and -0.290 (2400, seeds 1-2) under Di "
-      "Felice; Beetstra's fall slows at a lower height and more; the final voidage passes in "
-      "every run; why a tall bed falls slowly is not established "
-      "(closure-probes/step-0.9-height)";
-  // Richardson-Zaki's 1D glass curve: the automatic coupling interval is set from the
-  // relaxation time at eps0 and Re = 0 (CoupledRun), and RZ's drag in a packed bed grows with
-  // Re' = Re eps^-n (n = 4.7, eps^-n ~ 44 at eps0), so at the curve's slip its relaxation
-  // time is half that value: dt_cfd reaches 0.27 of the run's least relaxation time, against
-  // 0.11-0.15 for the six other closures (the closure sweep of 2026-12-22).
-  const std::string rz_interval =
-      "Under Richardson-Zaki the automatic coupling interval, set from the relaxation time at "
-      "eps0 and Re = 0, is twice the other closures' (17 DEM steps against 6-10): RZ's packed-bed "
-      "drag grows with Re eps^-n, so at the curve's slip dt_cfd is 0.27 of the run's least "
-      "relaxation time (the others 0.11-0.15). Held over that interval the drag keeps the packed "
-      "bed vibrating (as Di Felice's at 0.2 of its relaxation time, glass_curve_case): at seed 1 the falling branch "
-      "compacts from eps 0.452 to 0.414 while its pressure drop oscillates (levels-settled 0.084, "
-      "u_mf down -6.2 %). The same run at coupling.relaxation_fraction = 0.05 (dt_cfd 0.10 of the "
-      "least relaxation time) re-packs at 0.434 and settles: levels-settled 0.0004, u_mf down "
-      "-2.1 % (closure-probes/rz-curve-interval)";
-  const std::vector<std::pair<std::string, Expectation>> more{
-      {"curve-glass",
-       scatter_limited("levels-settled",
-                       {0.08384152799904933, 0.011974980161748056, 0.0011674935691605415},
-                       rz_interval, "richardson-zaki")},
-      {"curve-glass",
-       scatter_limited("u-mf-down",
-                       {0.0005268077213874439, 0.0004866421361798385, 0.0006563511389601223},
-                       rz_interval, "richardson-zaki")},
-      {"glass-step-0.9",
-       bounded_by_realisations("surface-speed-from-steady", "beetstra",
-                               {-0.26965647e-3, -0.27612546e-3, -0.27826259e-3}, beetstra_tall_fall)},
-      {"rain-down-fit",
-       bounded_by_realisations(
-           "u_D-intercept-paper-method", "beetstra", {0.024341857, 0.03073135, 0.02502701, 0.02859847},
-           "Beetstra's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048 read 24.3, 30.7, "
-           "25.0 and 28.6 mm/s. " + drag_magnitude + "Di Felice run at Beetstra's u_mf at eps0 (mu x 1.47) reads "
-           "26.2-32.6 mm/s, mean 29.4, as Beetstra at seeds 1-3 (25.0-30.7, mean 28.1): the "
-           "magnitude carries Beetstra's offset. Beetstra run at Di Felice's u_mf (mu / 1.47) "
-           "reads 27.2-34.0 mm/s, mean 30.8, against Di Felice's 35.0: its voidage dependence "
-           "takes 4.2 mm/s, 1.7 standard errors of that difference (2.5 mm/s).")},
-      {"rain-down-fit",
-       scatter_by_realisations(
-           "u_D-intercept-paper-method", "rong", {0.030170444, 0.03312036, 0.02845657, 0.02507834},
-           "rong's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
-           " (closure-probes/rain-down-viscosity)",
-           drag_magnitude + "Rong's drag at eps0 is 1.13 times Di Felice's: Di Felice run at "
-           "Rong's u_mf (mu x 1.13) reads 30.4-36.1 mm/s, mean 34.2, so the magnitude takes 0.8 "
-           "mm/s of Rong's offset (mean 28.9 at seeds 1-3). Rong run at Di Felice's u_mf (mu / "
-           "1.13) reads 31.4-32.8 mm/s, mean 31.9: Rong's voidage and Re dependence takes 3.1 "
-           "mm/s; the 2.2 mm/s left is within one standard error of the four means' sum (3.4 mm/s).")},
-      // Ergun and Gidaspow: seeds 1-3 of the current solver (seed 1 the closure sweep of
-      // 2026-12-22, seeds 2-3 760ef2a's binary). Both plugs feel Ergun's drag (Gidaspow is
-      // Ergun below eps 0.8), 1.20 times Di Felice's at eps0 (u_mf 3.07 against 3.69 mm/s).
-      {"rain-down-fit",
-       scatter_limited("u_D-intercept-paper-method", {0.035284170, 0.028758259, 0.035944952},
-                       drag_magnitude + "Ergun's drag at eps0 is 1.20 times Di Felice's (Di Felice "
-                       "at 1.13 and 1.25 times read means of 34.2 and 33.0 mm/s); its seeds read "
-                       "35.3, 28.8 and 35.9 mm/s, mean 33.3.", "ergun")},
-      {"rain-down-fit",
-       bounded_by_realisations(
-           "u_D-intercept-paper-method", "gidaspow", {0.030468298, 0.029164926, 0.030524898},
-           "Gidaspow's seeds 1-3 read 30.5, 29.2 and 30.5 mm/s (mean 30.1). " + drag_magnitude +
-           "Gidaspow's plug feels Ergun's drag (Ergun below eps 0.8), 1.20 times Di Felice's at "
-           "eps0, and Ergun's own seeds read 35.3, 28.8 and 35.9 mm/s (mean 33.3, standard error "
-           "2.3): Gidaspow's mean is 1.4 standard errors of the difference below Ergun's, so the "
-           "switch to Wen-Yu above eps 0.8 is not resolved, and its three seeds sit at the low "
-           "end of the plug drag's realisations (Ergun's seed 2). The magnitude takes about 1.5 "
-           "mm/s of its 4.9 mm/s offset from Di Felice's mean.")},
-      // The R^2 of the line through the four speeds follows their seed scatter (Di Felice run
-      // at Rong's u_mf read 0.962, 0.980 and 0.920 at seeds 1-3).
-      {"rain-down-fit",
-       scatter_by_realisations("fit-r2-paper-method", "beetstra",
-                               {0.98837122, 0.9172366, 0.9985181, 0.9989379},
-                               "beetstra's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
-                               " (closure-probes/rain-down-viscosity)",
-                               "A line through four speeds that scatter from seed to seed.")},
-      {"rain-down-fit",
-       scatter_by_realisations("fit-r2-paper-method", "rong",
-                               {0.95268115, 0.9220269, 0.9934136, 0.9831737},
-                               "rong's seed 1 of db4892f's closure sweep and seeds 1-3 of 1ab0048",
-                               " (closure-probes/rain-down-viscosity)",
-                               "A line through four speeds that scatter from seed to seed.")},
-      {"rain-down-fit",
-       scatter_limited("u_D-intercept-paper-method", {0.040758, 0.034884, 0.041322},
-                       "The extrapolation of four rain-down speeds amplifies their seed "
-                       "scatter, as on Di Felice (29.8-36.2 mm/s).", "richardson-zaki")},
-      {"glass-2d-4.0", bounded_failure("steady-voidage", "beetstra", 0.72, 0.76,
-                                       two_d("0.780 against eps_eq 0.7726 (+1.0 %)"))},
-      {"glass-2d-4.0", bounded_failure("steady-voidage", "gidaspow", 0.69, 0.72,
-                                       two_d("0.735 against eps_eq 0.7225 (+1.7 %)"))},
-      {"glass-2d-4.0", bounded_failure("steady-voidage", "rong", 0.69, 0.72,
-                                       two_d("0.731 against eps_eq 0.7250 (+0.8 %)"))},
-      {"alumina-2d-12.0", bounded_failure("regime-bubbling", "beetstra", 1, 1, marginal)},
-      {"alumina-2d-12.0",
-       bounded_failure("steady-voidage", "beetstra", 0.62, 0.655,
-                       "the bed bubbles (" + marginal + "), and a bubbling bed expands less "
-                       "than the uniform eps_eq the PBM gives below its u_mb")},
-      {"alumina-2d-transition",
-       bounded_failure("u_mb-bracket", "beetstra", 0.008, 0.009,
-                       "the bracket of 5 and 12 mm/s misses u_mb by 0.3 mm/s: " + marginal)},
-  };
-  rows.insert(rows.end(), more.begin(), more.end());
-  return rows;
-}
-
-const std::vector<std::pair<std::string, Expectation>>& closure_expectations() {
-  static const auto table = build_closure_expectations();
-  return table;
-}
 
 std::vector<CaseSpec> quick_cases() {
   std::vector<CaseSpec> v;
@@ -530,15 +296,6 @@ std::vector<CaseSpec> quick_cases() {
     c.duration = 8.5;
     c.steady_slope_fraction = 0.6;
     c.score_from_packed = false;  // the 1D glass-column scores the rise from packed
-    if (u2 < 1.2e-3)
-      // Seeds 1-3 of 6f4197f's solver (the lagged factor's renewal rule; 36b840d and 96c5095
-      // change no bit): verification/gold/quick-seeds.json.
-      c.expected = {scatter_by_realisations(
-          "surface-speed-from-steady", "difelice", {-0.29272647e-3, -0.28270232e-3, -0.29686538e-3},
-          "seeds 1-3 of 6f4197f's solver", " (verification/gold/quick-seeds.json)",
-          "The fall after the step to 0.9 mm/s reads 2.4, 5.8 and 1.0 % slow of Eq. (7) at "
-          "seeds 1-3 (72b0b44's seed 2: 7 %): 1200 particles in 6 columns, whose surface "
-          "speed over the fitted 60 % of the change moves with how the bed settles.")};
     c.doc = "2D walled water-glass bed: Eq. (7) for the step 1.2 -> " + str(u2 * 1e3) +
             " mm/s from steady (Fig. 2)";
     v.push_back(c);
@@ -594,9 +351,6 @@ std::vector<CaseSpec> quick_cases() {
   // paper system, glass in the 1D water column of glass-column, alumina in the walled 2D air
   // bed of alumina-2d. Tolerances: README, the fluidization curve.
   for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) v.push_back(c);
-  for (CaseSpec& c : v)
-    for (const auto& [case_name, e] : closure_expectations())
-      if (case_name == c.name) c.expected.push_back(e);
   return v;
 }
 
@@ -609,70 +363,8 @@ constexpr double paper_rain_down_U_pack = 0.5;
 constexpr double paper_rain_down_t_drop = 0.15;
 constexpr double paper_rain_down_duration = 2.0;
 
-/// Why the paper bed's surface falls slowly after the step to 0.9 mm/s (the gold README's
-/// probes paper-water-step-0.9-fluid-nx1 and step-0.9-1d-column-paper-height).
-const std::string& paper_tall_fall_cause() {
-  static const std::string cause =
-      "the bed's height: 1D periodic columns (2 mm wide, no side walls, a 1D fluid, 0.8 mm "
-      "cells) of the paper's height (36.7 mm, 1667 particles) fall at -0.257, -0.267 and -0.274 "
-      "mm/s over seeds 1-3, and columns a third as tall, the same in everything else, at -0.295, "
-      "-0.280 and -0.283 mm/s (to 80 % of the predicted change); the paper bed with the fluid "
-      "one cell across falls at -0.268, so neither the 2D fluid's lateral structure nor the "
-      "width causes it; the fit fraction does not (20-80 % read alike), nor friction (frictionless "
-      "tall columns: -0.254 and -0.262); what slows a tall "
-      "bed's fall is not identified; the bounds are the four tall-bed falls other than this "
-      "record's own (the three 1D columns, the nx1 paper bed) widened by half their spread";
-  return cause;
-}
-
-/// Why the paper's 2D water beds at 1.5 and 4 mm/s, and the step to 1.5 mm/s, expand less than
-/// the PBM (the gold README's "The deficit is the fluid's lateral structure", its nx1 probes and
-/// its seed-2 runs).
-const std::string& paper_lateral_structure_cause() {
-  static const std::string cause =
-      "the 2D fluid's lateral structure: the bed develops looser columns at its side walls that "
-      "carry the water past a denser core (the gold README's cell-column voidages), so it is "
-      "held up by less drag than a uniform bed at its mean voidage; with the fluid one cell "
-      "across the width, side walls kept, the same beds expand as the PBM says (paper-water-4: "
-      "+0.76 %; the step to 1.5 mm/s: a rise of 0.2987 mm/s against Eq. (7)'s 0.300, a final "
-      "voidage -0.47 %; the gold's probes/*-fluid-nx1); how the paper's own 2D runs stayed "
-      "uniform is not known; the bounds are the case's seeds 1 and 2 widened by half their spread";
-  return cause;
-}
-
-/// Why the paper-plug rain-downs slow (the gold's probes/rain-down-plug-profile, graded_plug.py):
-/// the 0.5 m/s packing grades the plug, and the front erodes each layer at the thin plug's
-/// speed for that layer's own U/u_mf(eps).
-const std::string& paper_plug_graded_cause() {
-  static const std::string cause =
-      "the 0.5 m/s packing grades the plug (row voidage 0.424-0.439 over its lowest 1.8 mm, "
-      "0.411-0.418 over most of its upper 4.5 mm: a pilot run to the drop), friction keeps it "
-      "graded after the drop, and the front erodes each layer at the thin plug's speed for "
-      "that layer's own U/u_mf(eps); that model, with no free parameter, predicts the five "
-      "detachment times within -9 to +4 % and the intercept at 31.5 mm/s (-11 %; a uniform "
-      "plug: 37.4), R^2 0.969; without friction the plug dilates after the drop and erodes at "
-      "0.889 u_D at 1.3 u_mf, against 0.529 (the gold's probes/rain-down-plug-profile and "
-      "paper-rain-down-1.3-frictionless); the bounds are the model's values with its largest "
-      "misses on every point";
-  return cause;
-}
-
-/// Why the paper's walled air bed bubbles at 7 mm/s, below the PBM's u_mb of 8.06 mm/s (the gold
-/// README's probes paper-air-7-seed2 and paper-air-7-periodic).
-const std::string& paper_air_walls_cause() {
-  static const std::string cause =
-      "the side walls: the same bed periodic across the width (no side walls; the gold's "
-      "probes/paper-air-7-periodic and paper-air-7-periodic-seed2) reads homogeneous at seeds "
-      "1 and 2, 0 rising tracks each, against 2 and 3 with walls (2 are needed; 6 in an earlier "
-      "run of seed 1, before ce9e1e7's last-bit changes), though its voids are as frequent (in "
-      "63 and 61 % of the snapshots, against 54 and 59 %) and its cell spread as large (std "
-      "0.045 and 0.047, against 0.044 and 0.045); both walled seeds "
-      "bubble, hence the bound; how the walls turn the voids "
-      "into rising tracks, and why the paper's walled bed stayed homogeneous up to 9 mm/s, is "
-      "not known";
-  return cause;
-}
-
+// The paper suite's expected outcomes other than a pass, with their tested causes:
+// verification/gold/expectations.json.
 std::vector<CaseSpec> paper_cases() {
   std::vector<CaseSpec> v;
   // Water (Table 1, 15000 particles, 36 x 100 cells): the paper's bed and cells, with one
@@ -689,34 +381,9 @@ std::vector<CaseSpec> paper_cases() {
   // steps), 130 s of wall per simulated s: about 30-35 min per velocity and 65 min per step,
   // 4.3 h of core time for the six (2.2 h on two cores). In the gold's end-to-end run (760ef2a,
   // two at a time) the steady cases took 1518-2139 s each (the gold README).
-  // Steady voidage at seeds 1 (the gold run) and 2 (the gold's probes/paper-water-*-seed2) of
-  // the beds whose 2D fluid's lateral structure holds them below eps_eq: at 1.5 and 4 mm/s both
-  // seeds fail (bounded expected failures); at 1.2 mm/s one fails and one passes (scatter).
-  struct WaterBed {
-    double U;
-    std::vector<double> lateral_seeds;  ///< empty: expected to pass
-    bool straddles = false;             ///< the seeds straddle the tolerance: scatter-limited
-  };
-  const std::vector<WaterBed> water_beds{
-      {0.9e-3, {}},
-      {1.2e-3, {0.5163005, 0.5188118}, true},
-      {1.5e-3, {0.5290383, 0.5306932}},
-      {4.0e-3, {0.6431959, 0.6469236}},
-  };
-  for (const WaterBed& bed : water_beds) {
-    const double U = bed.U;
+  for (double U : {0.9e-3, 1.2e-3, 1.5e-3, 4.0e-3}) {
     CaseSpec c;
     c.name = "paper-water-" + str(U * 1e3);
-    if (bed.straddles) {
-      c.expected = {scatter_by_realisations(
-          "steady-voidage", "difelice", bed.lateral_seeds, "seeds 1 and 2 of difelice",
-          " (the gold run and the gold's probes/paper-water-" + str(U * 1e3) + "-seed2)",
-          "Both sit below eps_eq for the cause of the 1.5 and 4 mm/s beds: " +
-              paper_lateral_structure_cause())};
-    } else if (!bed.lateral_seeds.empty()) {
-      c.expected = {bounded_by_realisations("steady-voidage", "difelice", bed.lateral_seeds,
-                                            paper_lateral_structure_cause())};
-    }
     c.kind = Kind::regime;
     c.scene = "water-glass";
     c.sets = cat({soft_water, short_fall});
@@ -729,12 +396,6 @@ std::vector<CaseSpec> paper_cases() {
     v.push_back(c);
   }
   // Fig. 2: steady at 1.2 mm/s, then 0.9 and 1.5 mm/s; 5 s steady windows, timed as above.
-  // The fall to 0.9 mm/s is slow in a bed of the paper's height whatever its width, walls or
-  // fluid (the gold README, "The slow fall is not the fluid's lateral structure"). Its bound:
-  // the four tall-bed falls measured apart from this record's own run, the 1D columns of the
-  // paper's height at seeds 1-3 (probes/step-0.9-1d-column-paper-height and -heights) and the
-  // nx1 paper bed (probes/paper-water-step-0.9-fluid-nx1), widened by half their spread.
-  const std::vector<double> tall_falls{-0.2569e-3, -0.2673e-3, -0.2743e-3, -0.2681e-3};
   for (double u2 : {0.9e-3, 1.5e-3}) {
     CaseSpec c;
     c.name = "paper-water-step-1.2-" + str(u2 * 1e3);
@@ -745,16 +406,6 @@ std::vector<CaseSpec> paper_cases() {
     c.sets = cat({soft_water, short_fall, {"fluid.voidage_method=kernel"}});
     c.steady_slope_fraction = 0.8;
     c.doc = "Fig. 2: step 1.2 -> " + str(u2 * 1e3) + " mm/s from steady";
-    if (u2 < 1.2e-3)
-      c.expected = {bounded_by_realisations("surface-speed-from-steady", "difelice", tall_falls,
-                                            paper_tall_fall_cause())};
-    else  // seeds 1 (the gold run) and 2 (the gold's probes/paper-water-step-1.5-seed2)
-      c.expected = {bounded_by_realisations("surface-speed-from-steady", "difelice",
-                                            {0.9546025e-4, 0.9383952e-4},
-                                            paper_lateral_structure_cause()),
-                    bounded_by_realisations("final-voidage-u2", "difelice",
-                                            {0.5380495, 0.5390288},
-                                            paper_lateral_structure_cause())};
     c.u1 = 1.2e-3;
     c.u2 = u2;
     c.steady_window = 5.0;
@@ -767,8 +418,6 @@ std::vector<CaseSpec> paper_cases() {
   for (double U : {4.5e-3, 5.0e-3, 5.5e-3, 6.0e-3, 6.5e-3, 7.0e-3, 9.0e-3, 12.0e-3}) {
     CaseSpec c;
     c.name = "paper-air-" + str(U * 1e3);
-    if (U == 7.0e-3)  // seeds 1 and 2 bubble by the detector (2 and 3 rising tracks)
-      c.expected = {bounded_failure("regime-bubbling", "difelice", 1, 1, paper_air_walls_cause())};
     c.kind = Kind::regime;
     c.scene = "alumina-air";
     c.sets = short_fall;
@@ -801,9 +450,6 @@ std::vector<CaseSpec> paper_cases() {
     c.U_pack = paper_rain_down_U_pack;
     c.t_drop = paper_rain_down_t_drop;
     c.duration = paper_rain_down_duration;
-    if (f == 1.75)  // below the per-velocity band: the graded model gives 0.232 (0.210-0.242)
-      c.expected = {bounded_failure("interface-speed-paper", "difelice", 0.20, 0.25,
-                                    paper_plug_graded_cause())};
     v.push_back(c);
   }
   // curve-glass-slow and curve-alumina-slow: the quick suite's fluidization curves with every
@@ -811,7 +457,6 @@ std::vector<CaseSpec> paper_cases() {
   // these read the same within the tolerances (README: the fluidization curve).
   for (CaseSpec c : {glass_curve_case(), alumina_curve_case()}) {
     c.name += "-slow";
-    c.expected.clear();  // the quick curves' scatter ranges were measured at their own holds
     c.hold *= 2;
     c.hold_down *= 2;
     c.sample_interval *= 2;
@@ -1918,13 +1563,18 @@ void scenario_inlet(const CaseSpec& spec, scene::Scene& s) { scenario(spec.kind)
 const char* scenario_name(Kind kind) { return scenario(kind).name; }
 
 std::vector<CaseSpec> suite_cases(const std::string& suite) {
-  if (suite == "quick") return quick_cases();
-  if (suite == "paper") return paper_cases();
-  if (suite == "trade") return trade_cases();
-  if (suite == "extremes") return extreme_cases();
-  if (suite == "rain-down-study") return rain_down_study_cases();
-  throw std::invalid_argument("suite = '" + suite +
-                              "' is unknown; allowed: quick, paper, trade, extremes, rain-down-study");
+  std::vector<CaseSpec> cases;
+  if (suite == "quick") cases = quick_cases();
+  else if (suite == "paper") cases = paper_cases();
+  else if (suite == "trade") cases = trade_cases();
+  else if (suite == "extremes") cases = extreme_cases();
+  else if (suite == "rain-down-study") cases = rain_down_study_cases();
+  else
+    throw std::invalid_argument("suite = '" + suite +
+                                "' is unknown; allowed: quick, paper, trade, extremes, rain-down-study");
+  // The expected outcomes other than a pass are data (verification/gold/expectations.json).
+  for (CaseSpec& c : cases) c.expected = expectations_for(suite, c.name);
+  return cases;
 }
 
 namespace {
@@ -2108,6 +1758,7 @@ Expectation bounded_failure(const std::string& quantity, const std::string& clos
   e.range = std::pair{low, high};
   e.reason = "expected to fail on " + closure + ", measured within [" + str(low) + ", " +
              str(high) + "]: " + cause;
+  e.why = cause;
   return e;
 }
 
@@ -2122,7 +1773,9 @@ Expectation bounded_by_realisations(const std::string& quantity, const std::stri
                                     const std::vector<double>& realisations,
                                     const std::string& cause) {
   const auto [low, high] = widened_range(realisations);
-  return bounded_failure(quantity, closure, low, high, cause);
+  Expectation e = bounded_failure(quantity, closure, low, high, cause);
+  e.realisations = realisations;
+  return e;
 }
 
 Expectation scatter_by_realisations(const std::string& quantity, const std::string& closure,
@@ -2139,6 +1792,10 @@ Expectation scatter_by_realisations(const std::string& quantity, const std::stri
              "a spread that straddles the tolerance; expected within [" + str(e.range->first) +
              ", " + str(e.range->second) + "] (the seeds widened by half their spread), pass or " +
              "fail. " + why;
+  e.realisations = realisations;
+  e.runs = runs;
+  e.where = where;
+  e.why = why;
   return e;
 }
 
@@ -2152,47 +1809,6 @@ Expectation scatter_limited(const std::string& quantity, std::initializer_list<d
 }
 
 namespace {
-
-/// The expectations of a fit group's records (those not listed: pass). The quick suite's
-/// paper-method intercept extrapolates four speeds that each scatter by 5-15 % between seeds.
-std::vector<Expectation> fit_expectations(const std::string& group) {
-  if (group == "paper-rain-down")  // Table 2's bed as the plug: graded by its packing
-    return {bounded_failure("u_D-intercept-paper-method", "difelice", 0.025, 0.0335,
-                            paper_plug_graded_cause()),
-            bounded_failure("fit-r2-paper-method", "difelice", 0.89, 0.95,
-                            paper_plug_graded_cause())};
-  if (group != "rain-down") return {};
-  // Seeds 1-3 of 54300b2's solver, then of 6f4197f's (quick-seeds.json): 0.0339, 0.0287 and
-  // 0.0334, the second below the first three's range.
-  return {scatter_by_realisations("u_D-intercept-paper-method", "difelice",
-                                  {0.0375387, 0.0354116, 0.0321668, 0.0338532, 0.02866194,
-                                   0.033391406},
-                                  "seeds 1-3 of 54300b2's and of 6f4197f's solvers",
-                                  " (verification/gold/quick-seeds.json)",
-                                  "The extrapolation to u_mf of four rain-down speeds (2250 "
-                                  "particles each) amplifies their seed scatter of 5-15 %; the "
-                                  "tracked method's intercept is the bounded one."),
-          // Seeds 1-3 of 72b0b44's solver (the row-block pressure factor): 0.925, 0.978, 0.980;
-          // 6f4197f's read 0.982, 0.975, 0.984 (quick-seeds.json); earlier solvers' 0.974-0.999.
-          scatter_by_realisations("fit-r2-paper-method", "difelice",
-                                  {0.92461688, 0.97812700, 0.97989568},
-                                  "seeds 1-3 of 72b0b44's solver",
-                                  " (verification/suites/README.md)",
-                                  "A line through four speeds that scatter from seed to seed by "
-                                  "5-15 %: at seed 1 the 1.45 u_mf speed sits above the line.")};
-}
-
-/// The expectations of a transition group's u_mb bracket (a group not listed: pass). The
-/// paper's air bed: 6.5 mm/s homogeneous and 7 mm/s bubbling at seeds 1 and 2, the bracket
-/// [6.5, 7] mm/s below the PBM's 8.06 (paper_air_walls_cause).
-std::vector<Expectation> transition_expectations(const std::string& group) {
-  if (group != "paper-air") return {};
-  const double midpoint = 0.5 * (6.5e-3 + 7.0e-3);
-  return {bounded_failure("u_mb-bracket", "difelice", midpoint, midpoint,
-                          "6.5 mm/s reads homogeneous and 7 mm/s bubbling at seeds 1 and 2 (the "
-                          "gold's probes/paper-air-6.5-seed2 and paper-air-7-seed2); why 7 mm/s "
-                          "bubbles: " + paper_air_walls_cause())};
-}
 
 /// The transition velocity (Fig. 3): per group of regime cases (a case name less its "-<U>"
 /// suffix, as alumina-2d-5.0 and alumina-2d-12.0), the bracket between the fastest
@@ -2253,10 +1869,8 @@ void transition_records(const std::vector<json>& cases, std::vector<json>& out) 
     r["run"] = g.run;
     r["expected"] = "pass";
     r["expected_reason"] = "";
-    for (const Expectation& e : transition_expectations(group))
+    for (const Expectation& e : expectations_for("*", agg.name))  // gold/expectations.json
       if (e.quantity == "u_mb-bracket" && apply_expectation(e, r)) break;
-    for (const auto& [case_name, e] : closure_expectations())
-      if (case_name == agg.name && e.quantity == "u_mb-bracket" && apply_expectation(e, r)) break;
     out.push_back(r);
   }
 }
@@ -2307,10 +1921,8 @@ void rain_down_fit_records(const std::string& group, const std::vector<json>& ca
     r["run"] = first_run;
     r["expected"] = "pass";
     r["expected_reason"] = "";
-    for (const Expectation& e : fit_expectations(group))
+    for (const Expectation& e : expectations_for("*", agg.name))  // gold/expectations.json
       if (e.quantity == q && apply_expectation(e, r)) break;
-    for (const auto& [case_name, e] : closure_expectations())
-      if (case_name == agg.name && e.quantity == q && apply_expectation(e, r)) break;
     out.push_back(r);
   };
   auto fit_records = [&](const std::string& method, const std::vector<double>& x,
@@ -2368,5 +1980,6 @@ std::vector<json> aggregate_records(const std::vector<json>& cases) {
   transition_records(cases, out);
   return out;
 }
+
 
 }  // namespace fluidbed::verification

@@ -81,6 +81,10 @@ struct Expectation {
   std::string reason;    ///< why a fail is expected (its tested cause), or why it scatters
   std::optional<std::pair<double, double>> range;  ///< [low, high] of measured
   std::string closure;   ///< the closure whose runs it applies to; empty: every closure
+  // Where it came from (the expectations file's fields; the reason is composed from them):
+  std::vector<double> realisations;  ///< the values the range was widened from; empty: range given
+  std::string runs, where;           ///< scatter: which runs gave them, and the file holding them
+  std::string why;                   ///< scatter: why it scatters; fail: its tested cause
 };
 
 /// [min - w/2, max + w/2], w = max - min: the range of a record's realisations (runs that
