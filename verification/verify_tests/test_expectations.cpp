@@ -81,7 +81,7 @@ TEST_CASE("a scatter-limited record is held to its realisations' range, pass or 
 // The expectations file (verification/gold/expectations.json, expectations.hpp): its entries
 // compose the same ranges and reasons as the helpers; bad entries are refused naming the key;
 // every entry names a case of its suite (or an aggregate: <group>-fit, <group>-transition), a
-// registered closure, and a quantity that case's kind records.
+// registered closure and a quantity.
 #include "fluidbed/theory/drag.hpp"
 #include "fluidbed/verification/expectations.hpp"
 
