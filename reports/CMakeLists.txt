@@ -16,3 +16,5 @@ add_test(NAME report.no-optional-parts
          COMMAND ${report_python} ${report_check} --check bare --work ${report_work}/bare)
 add_test(NAME report.untrusted-results
          COMMAND ${report_python} ${report_check} --check untrusted --work ${report_work}/untrusted)
+add_test(NAME report.ensemble
+         COMMAND ${report_python} ${report_check} --check ensemble --work ${report_work}/ensemble)

@@ -39,6 +39,7 @@ tr.pass td.verdict { background: #c8e6c9; }
 tr.regression td.verdict { background: #ef9a9a; font-weight: bold; }
 tr.expected-fail td.verdict { background: #ffe0b2; }
 tr.info td.verdict { background: #e0e0e0; }
+tr.undecided td.verdict { background: #fff59d; }
 tr.improvement td.verdict { background: #bbdefb; font-weight: bold; }
 tr.stable-accurate td.outcome { background: #c8e6c9; }
 tr.refused td.outcome { background: #bbdefb; }
@@ -115,6 +116,19 @@ def campaign_text(campaign):
     return text
 
 
+def realisations_text(results):
+    """How many realisations the records are over, and how they are judged."""
+    if not rd.is_ensemble(results):
+        seed = results.get("seed")
+        return ("one realisation" + (f" (particles.seed = {seed})" if seed is not None else "")
+                + ": each record's verdict is that one run's")
+    return (f"{results['realisations']} realisations (particles.seed {results.get('seeds')}, "
+            "folders seed-<s>/): each record's verdict is the 95 % Student's t interval of its "
+            "mean deviation from theory (pass inside the tolerance, fail outside, undecided "
+            "across it), recomputed here from the realisations; the figures draw every "
+            "realisation and the mean's interval, their time series are the first seed's")
+
+
 def section_header(results, directory):
     """Suite, commit, date, closure, wall time, counts and the run-metadata table."""
     counts = rd.record_counts(results)
@@ -131,11 +145,13 @@ def section_header(results, directory):
              + (" (a rescore of stored cases)" if results.get("rescored") else "")),
             ("the run that produced the cases", campaign_text(results.get("campaign"))),
             ("jobs", results.get("jobs")),
+            ("realisations", realisations_text(results)),
             ("records", f"{counts['total']} records: {counts['passed']} pass as expected, "
                         f"{counts['expected_failures']} expected failures, "
                         f"{counts['regressions']} failures (regressions), "
                         f"{counts['improvements']} improvements, "
-                        f"{counts['informational']} informational (not scored); verdicts "
+                        f"{counts['informational']} informational (not scored), "
+                        f"{counts['undecided']} undecided (need more realisations); verdicts "
                         "recomputed from "
                         f"measured, theory and tolerance, {counts['disagreements']} stored "
                         "verdict(s) disagree")):
@@ -147,6 +163,11 @@ def section_header(results, directory):
     if counts["disagreements"]:
         parts.append(f'<p class="banner">{counts["disagreements"]} stored verdict(s) disagree '
                      "with the numbers they come from (see the scorecard)</p>")
+    undecided = [r for r in results.get("cases", []) if rd.outcome_label(r)[0] == "undecided"]
+    if undecided:
+        items = "".join(f"<li>{esc(r.get('name'))}: {esc(rd.outcome_label(r)[1])}</li>"
+                        for r in undecided)
+        parts.append(f"<p>Undecided records (their interval straddles the tolerance):</p><ul>{items}</ul>")
     runs = results.get("runs") or {}
     if runs:
         rows = []
@@ -180,6 +201,7 @@ def section_header(results, directory):
 
 def section_figures(results, directory, fig_dir):
     """The paper's Figs. 1-5 and the fluidization curves, each always written."""
+    directory = rd.seed_directory(results, directory)  # a --seeds run: its first realisation
     water = rd.load_theory(directory, "water-glass")
     air = rd.load_theory(directory, "alumina-air")
     specs = [
@@ -208,6 +230,16 @@ def section_figures(results, directory, fig_dir):
 # --- 3. Scorecard ------------------------------------------------------------------------
 
 
+def ensemble_text(record, unit):
+    """' +- h (n = N: v1, v2, ...)' for a record with realisations: the mean's 95 % interval."""
+    ens = rd.ensemble_of(record)
+    if ens is None or ens.get("half_width") is None:
+        return ""
+    values = ", ".join(rd.fmt_quantity(v, unit) for v in ens["values"])
+    return (f" ± {rd.fmt_quantity(ens['half_width'], unit)} (mean of n = {ens['n']}: "
+            f"{values})")
+
+
 def section_scorecard(results):
     """One row per record, in results.json order."""
     records = results.get("cases", [])
@@ -220,7 +252,9 @@ def section_scorecard(results):
                  "record (its seeds straddle the tolerance) that fails within its seeds' "
                  "range; red: a regression (an expected pass that fails, a scatter-limited "
                  "record off its range); grey: informational, measured and not scored; blue: an improvement (an expected fail that "
-                 "passes).</p>")
+                 "passes); yellow: undecided (realisations whose mean's interval straddles "
+                 "the tolerance). With realisations the measured value is their mean ± "
+                 "its 95 % interval.</p>")
     rows, classes, attrs = [], [], []
     for r in records:
         unit = r.get("unit", "")
@@ -234,7 +268,8 @@ def section_scorecard(results):
             reason = f"{reason}\ncase failed to run: {r['run_error']}".strip()
         rows.append([
             ("case", esc(r.get("case"))), ("quantity", esc(r.get("quantity"))),
-            ("num measured", esc(rd.fmt_quantity(r.get("measured"), unit))),
+            ("num measured", esc(rd.fmt_quantity(r.get("measured"), unit))
+             + esc(ensemble_text(r, unit))),
             ("num theory", esc(rd.fmt_quantity(r.get("theory"), unit))),
             ("num paper", esc(rd.fmt_quantity(r.get("paper"), unit))),
             ("unit", esc(rd.display_unit(unit))),

@@ -120,7 +120,110 @@ def load_results(directory):
     results.setdefault("cases", [])
     results.setdefault("runs", {})
     validate_results(results, path)
+    if is_ensemble(results):
+        _attach_first_realisation(results, directory)
     return results
+
+
+# --- Realisations (`fluidbed verify --seeds`) ----------------------------------------------
+# The folder of a --seeds run holds OUT/results.json (each record's ensemble over the seeds) and
+# one suite folder per seed, OUT/seed-<s>/. The report draws every realisation's value and the
+# mean's 95 % interval, and recomputes each verdict itself from the realisations (below),
+# independently of the C++ (verification/scoring/src/ensemble.cpp).
+
+# Student's t at 0.975 by degrees of freedom 1-30 (the t tables; NIST/SEMATECH 1.3.6.7.2).
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t975(dof):
+    """Student's t at 0.975: the table to 30 degrees of freedom, beyond it the first two terms
+    of Cornish-Fisher's expansion, z + (z^3 + z) / (4 dof) (within 1e-3 from 31 on)."""
+    if dof <= len(T975):
+        return T975[max(1, int(dof)) - 1]
+    z = 1.959964
+    return z + (z ** 3 + z) / (4.0 * dof)
+
+
+def is_ensemble(results):
+    return isinstance(results.get("realisations"), int) and results["realisations"] > 1
+
+
+def seed_directory(results, directory, seed=None):
+    """The suite folder of one realisation of a --seeds run (the first seed by default); the
+    folder itself for a one-realisation run."""
+    if not is_ensemble(results):
+        return directory
+    seeds = results.get("seeds") or []
+    seed = seeds[0] if seed is None and seeds else seed
+    return os.path.join(directory, f"seed-{seed}")
+
+
+def _attach_first_realisation(results, directory):
+    """A --seeds folder: the runs and each record's details of its first realisation (the
+    figures' time series, velocities and spreads come from that one)."""
+    first = load_optional_json(os.path.join(seed_directory(results, directory), "results.json"))
+    if not isinstance(first, dict):
+        return
+    results["runs"] = first.get("runs") or {}
+    by_name = {r.get("name"): r for r in first.get("cases", []) if isinstance(r, dict)}
+    for r in results["cases"]:
+        one = by_name.get(r.get("name")) or {}
+        for key in ("details", "run", "unit"):
+            if key not in r and key in one:
+                r[key] = one[key]
+
+
+def ensemble_of(record):
+    """The report's own statistics of a record's realisations: {n, values, mean, sd,
+    half_width (95 % of the mean), deviations, verdict, dev_mean, dev_half_width}; None for a
+    record without realisations. The verdict (pass, fail, undecided) from the interval of the
+    mean deviation d_k = (m_k - t_k)/|t_k| (relative), m_k - t_k (absolute, upper bound)."""
+    e = record.get("ensemble") if isinstance(record.get("ensemble"), dict) else None
+    if not e or not isinstance(e.get("measured"), list) or len(e["measured"]) < 2:
+        return None
+    ms, ts = e.get("measured") or [], e.get("theory") or []
+    kind = record.get("error_kind", "relative")
+    out = {"n": len(ms), "values": ms}
+    nums = [m for m in ms if _finite(m)]
+    if nums:
+        out["mean"] = sum(nums) / len(nums)
+        out["sd"] = (math.sqrt(sum((m - out["mean"]) ** 2 for m in nums) / (len(nums) - 1))
+                     if len(nums) > 1 else 0.0)
+        out["half_width"] = (t975(len(nums) - 1) * out["sd"] / math.sqrt(len(nums))
+                             if len(nums) > 1 else None)
+    devs = []
+    for m, t in zip(ms, ts):
+        if not (_finite(m) and _finite(t)) or kind not in ("relative", "absolute", "upper-bound"):
+            devs = None
+            break
+        if kind == "relative":
+            if t == 0:
+                devs = None
+                break
+            devs.append((m - t) / abs(t))
+        else:
+            devs.append(m - t)
+    if not devs or len(devs) != len(ms):
+        passes = e.get("passes") or []
+        out["verdict"] = ("pass" if passes and all(passes) else
+                          "fail" if passes and not any(passes) else "undecided")
+        return out
+    n = len(devs)
+    d = sum(devs) / n
+    sd = math.sqrt(sum((x - d) ** 2 for x in devs) / (n - 1))
+    hw = t975(n - 1) * sd / math.sqrt(n)
+    tol = 0.0 if kind == "upper-bound" else record.get("tolerance")
+    if not _finite(tol):
+        out["verdict"] = "undecided"
+        return out
+    inside = d < 0 if kind == "upper-bound" else abs(d) <= tol
+    dist = abs(d) if kind == "upper-bound" else abs(tol - abs(d))
+    decided = sd == 0 or hw < dist
+    out.update(deviations=devs, dev_mean=d, dev_half_width=hw,
+               verdict=("pass" if inside else "fail") if decided else "undecided")
+    return out
 
 
 SCHEMA_VERSION = 1  # results.json "schema_version" this reader knows (absent: before it)
@@ -234,6 +337,9 @@ def recomputed_pass(record):
     upper-bound m < t; outcome (an extremes case): the outcome expected, its message holding
     the expected fragment, and a stable-accurate run within its relative check. A missing or
     non-finite number never passes."""
+    ens = ensemble_of(record)
+    if ens is not None:  # realisations: the interval of the mean deviation
+        return ens["verdict"] == "pass"
     m, t, tol = record.get("measured"), record.get("theory"), record.get("tolerance")
     kind = record.get("error_kind", "relative")
     if kind == "outcome":  # an extremes case: the outcome, its message, and its check
@@ -277,6 +383,9 @@ def outcome_label(record):
     expected_pass = record.get("expected", "pass") == "pass"
     if record.get("quantity") == "run" and record.get("measured") is None:
         return "regression", "fail (case did not run)"
+    ens = ensemble_of(record)
+    if ens is not None:
+        return _ensemble_label(record, ens)
     if stored_disagrees(record):
         return "regression", (f"{'pass' if passed else 'fail'} (the stored verdict "
                               f"{record.get('pass')!r} disagrees: recomputed from measured, "
@@ -306,6 +415,38 @@ def outcome_label(record):
     return "regression", "fail (regression)"
 
 
+def _ensemble_label(record, ens):
+    """outcome_label of a record with realisations: the report's interval verdict against
+    the stored one and the expectation."""
+    verdict, n = ens["verdict"], ens["n"]
+    stored = record.get("verdict")
+    if stored is not None and stored != verdict and record.get("expected") != "info":
+        return "regression", (f"{verdict} over {n} realisations (the stored verdict "
+                              f"{stored!r} disagrees: recomputed from the realisations)")
+    if record.get("expected") == "info":
+        return "info", f"{verdict} over {n} realisations (informational: not scored)"
+    lo_hi, m = record.get("expected_range"), ens.get("mean")
+    within = (isinstance(lo_hi, list) and len(lo_hi) == 2 and _finite(m)
+              and lo_hi[0] <= m <= lo_hi[1])
+    expected = record.get("expected", "pass")
+    if verdict == "undecided":
+        need = (record.get("ensemble") or {}).get("n_to_decide")
+        more = (f"about {need} would decide it" if isinstance(need, int) and need > 0
+                else "its mean sits on the limit")
+        if expected in ("scatter", "fail") and not within:
+            return "regression", f"undecided over {n} realisations, mean off its range {lo_hi}"
+        return "undecided", f"undecided over {n} realisations: needs more ({more})"
+    if verdict == "pass":
+        if expected == "fail":
+            return "improvement", f"pass over {n} realisations (improvement: expected to fail)"
+        return "pass", f"pass over {n} realisations"
+    if expected == "pass":
+        return "regression", f"fail over {n} realisations (regression)"
+    if not within:
+        return "regression", f"fail over {n} realisations (regression: mean off its range {lo_hi})"
+    return "expected-fail", f"fail over {n} realisations (expected, within [{lo_hi[0]:.4g}, {lo_hi[1]:.4g}])"
+
+
 def record_counts(results):
     """Counts of the records by the report's own verdicts (never the stored totals): passes
     as expected, expected failures, failures (regressions), improvements, stored verdicts
@@ -318,6 +459,7 @@ def record_counts(results):
         "regressions": labels.count("regression"),
         "improvements": labels.count("improvement"),
         "informational": labels.count("info"),
+        "undecided": labels.count("undecided"),
         "disagreements": sum(1 for r in records if stored_disagrees(r)
                              and not (r.get("quantity") == "run" and r.get("measured") is None)),
         "total": len(records),

@@ -5,6 +5,8 @@ simulated, what is theory and what is the paper's quoted value. A figure is alwa
 without data its axes carry a "no data" note, so that every fig*.png exists.
 """
 
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -56,6 +58,29 @@ def _interp(ts, column, t):
 # --- Fig. 1 ------------------------------------------------------------------------------
 
 
+def draw_realisations(ax, xs, records, color, scale=1.0):
+    """Records with several realisations (a --seeds run): each realisation's value as a grey
+    dot at the record's x, the mean's 95 % interval (the report's own, report_data.ensemble_of)
+    as a thick bar. Returns a note for the caption, empty where none was drawn."""
+    drawn = 0
+    for x, r in zip(xs, records):
+        ens = rd.ensemble_of(r)
+        if not ens or ens.get("half_width") is None:
+            continue
+        vals = [v * scale for v in ens["values"] if isinstance(v, (int, float)) and math.isfinite(v)]
+        ax.plot([x] * len(vals), vals, ".", color="0.55", ms=4, zorder=1,
+                label="each realisation" if not drawn else None)
+        ax.errorbar([x], [ens["mean"] * scale], yerr=[ens["half_width"] * scale], fmt="none",
+                    ecolor=color, elinewidth=3, capsize=6, alpha=0.6, zorder=2,
+                    label="mean, 95 % interval" if not drawn else None)
+        drawn += 1
+    if not drawn:
+        return ""
+    n = rd.ensemble_of(records[0])["n"] if rd.ensemble_of(records[0]) else "several"
+    return (f"grey dots: each of the {n} realisations (seeds); thick bars: the 95 % Student's t "
+            "interval of their mean, on which the verdict rests")
+
+
 def steady_records(results, scene):
     """Steady-voidage records of one scene with a velocity, in results order."""
     out = []
@@ -91,6 +116,9 @@ def figure1(results, theory, path):
         err = [(r.get("details") or {}).get("eps_space_std") or 0.0 for r in records]
         ax.errorbar(x, y, yerr=err, fmt="s", color="k", capsize=3,
                     label="DEM-CFD steady mean (\u00b11 cell-to-cell std)")
+        note = draw_realisations(ax, x, records, "C1")
+        if note:
+            notes.append(note)
         notes.insert(0, "points: time-mean bed voidage of the water-glass steady records "
                      f"({', '.join(r['name'] for r in records)}), error bars one standard "
                      "deviation of the cell voidage below the surface (details.eps_space_std)")
@@ -329,6 +357,9 @@ def figure3(results, theory, path):
             err = [PAPER_FIG3_SIGMAS * ((r.get("details") or {}).get("eps_space_std") or 0.0)
                    for r in sel]
             ax.errorbar(x, y, yerr=err, fmt=marker, color=color, capsize=3, label=label)
+            note = draw_realisations(ax, x, sel, color)
+            if note and note not in notes:
+                notes.append(note)
         notes.insert(0, "points: time-mean bed voidage of the alumina steady records "
                      f"({', '.join(r['name'] for r in records)}); error bars \u00b12 standard "
                      "deviations of the cell voidage below the surface (eps_space_std), as the "
@@ -394,6 +425,10 @@ def figure5(results, theory, path):
                 label=f"fit {r['quantity']}: intercept {icpt * MM:.3g} mm/s")
         notes.append(f"{r['quantity']}: intercept {icpt * MM:.4g} mm/s over "
                      f"{len(excess)} velocities (R^2 = {details.get('r2', float('nan')):.4f})")
+    # A --seeds run: each realisation's intercept at U - u_mf = 0 and their mean's interval.
+    note = draw_realisations(ax, [0.0] * len(fits), fits, "C2", MM)
+    if note:
+        notes.append("at 0: the intercepts' realisations; " + note)
     if u_d_theory is None and theory:
         u_d_theory = theory.get("u_D_eps0")
     if u_d_theory is not None:

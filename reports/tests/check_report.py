@@ -5,7 +5,9 @@
 
 fixture: the full fixture (real quick-suite results plus synthetic trade/extremes/bench);
 missing: a folder without results.json must fail with a non-zero exit and a message;
-bare:    results.json alone (no cases, theory or optional parts) must still give every figure.
+bare:    results.json alone (no cases, theory or optional parts) must still give every figure;
+untrusted: stored verdicts that disagree with their numbers are flagged;
+ensemble: a --seeds folder's records judged by their realisations' interval, undecided listed.
 Each check copies what it needs into DIR (which it empties first) and never touches the
 fixture. This checker imports nothing from the generator: its references are the fixture's
 JSON files and the rules stated in reports/README.md.
@@ -503,15 +505,76 @@ def check_untrusted(work):
               f"{label}: exit {proc.returncode}, stderr {proc.stderr[-500:]!r}")
 
 
+def check_ensemble(work):
+    # Reference: issue 39, "the report draws each record's realisations and the mean's interval
+    # and lists undecided records"; the verdicts are the interval rule of reports/README.md,
+    # computed here by hand: three realisations, t_0.975(2 dof) = 4.303, half-width
+    # 4.303 sd / sqrt(3). measured [1.01, 1.02, 1.03] on theory 1: d = 0.02 +- 0.0248, inside
+    # 0.1 (pass); [1.05, 1.10, 1.15]: d = 0.10 on the limit (undecided); [1.5, 1.6, 1.55]:
+    # 0.55 +- 0.12, outside (fail).
+    directory = fresh(work, "ensemble")
+    base = {"case": "c", "scenario": "s", "unit": "-", "paper": None, "error_kind": "relative",
+            "tolerance": 0.1, "tolerance_reason": "test", "expected": "pass"}
+    seeds = [1, 2, 3]
+    specs = [("c/pass", [1.01, 1.02, 1.03], "pass", {}),
+             ("c/undecided", [1.05, 1.10, 1.15], "undecided", {}),
+             ("c/fail", [1.5, 1.6, 1.55], "fail", {}),
+             ("c/disagree", [1.01, 1.02, 1.03], "fail", {}),
+             ("c/xfail", [1.5, 1.6, 1.55], "fail", {"expected": "fail",
+                                                     "expected_range": [1.4, 1.7]})]
+    records = []
+    for name, ms, verdict, extra in specs:
+        records.append(dict(base, name=name, quantity=name[2:], measured=sum(ms) / 3, theory=1.0,
+                            error=abs(sum(ms) / 3 - 1), verdict=verdict,
+                            ensemble={"n": 3, "seeds": seeds, "measured": ms,
+                                      "theory": [1.0] * 3, "passes": [abs(m - 1) <= 0.1 for m in ms],
+                                      "n_to_decide": -1 if verdict == "undecided" else 0},
+                            **{"pass": verdict == "pass"}, **extra))
+    for s in seeds:
+        os.makedirs(os.path.join(directory, f"seed-{s}"))
+        k = seeds.index(s)
+        one = [dict(base, name=r["name"], quantity=r["quantity"], measured=r["ensemble"]["measured"][k],
+                    theory=1.0, details={"note": f"seed {s}"}, **{"pass": r["ensemble"]["passes"][k]})
+               for r in records]
+        with open(os.path.join(directory, f"seed-{s}", "results.json"), "w", encoding="utf-8") as f:
+            json.dump({"schema_version": 1, "suite": "quick", "realisations": 1, "seed": s,
+                       "cases": one, "runs": {}}, f)
+    with open(os.path.join(directory, "results.json"), "w", encoding="utf-8") as f:
+        json.dump({"schema_version": 1, "suite": "quick", "realisations": 3, "seeds": seeds,
+                   "cases": records}, f)
+    proc = run_generator(directory)
+    check(proc.returncode == 0, f"generator exit {proc.returncode}: {proc.stderr[-2000:]}")
+    page = open(os.path.join(directory, "report.html"), encoding="utf-8").read()
+    parser = TableParser()
+    parser.feed(page)
+    rows = {r["attrs"].get("data-name"): r["cells"] for r in parser.tables.get("scorecard", [])}
+    for name, want in (("c/pass", "pass over 3 realisations"),
+                       ("c/undecided", "undecided over 3 realisations: needs more"),
+                       ("c/fail", "fail over 3 realisations (regression)"),
+                       ("c/disagree", "pass over 3 realisations (the stored verdict 'fail' disagrees"),
+                       ("c/xfail", "fail over 3 realisations (expected, within")):
+        got = rows.get(name, {}).get("verdict", "")
+        check(got.startswith(want), f"{name}: verdict {got!r}, expected to start {want!r}")
+    measured = rows.get("c/pass", {}).get("measured", "")
+    check("\u00b1 0.0248" in measured and "mean of n = 3" in measured,
+          f"c/pass: the measured cell {measured!r} lacks the mean's interval (+- 0.0248) and n")
+    check("1 undecided" in page and "realisations (particles.seed [1, 2, 3]" in page,
+          "the header does not give the realisations and the undecided count")
+    check("Undecided records" in page and "c/undecided" in page.split("Undecided records")[1][:400],
+          "the undecided records are not listed")
+    for i in range(1, 6):
+        assert_png(os.path.join(directory, "report-figures", f"fig{i}.png"))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--check", choices=("fixture", "missing", "bare", "untrusted"),
+    parser.add_argument("--check", choices=("fixture", "missing", "bare", "untrusted", "ensemble"),
                         required=True)
     parser.add_argument("--work", required=True, help="scratch folder for copies and output")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
     {"fixture": check_fixture, "missing": check_missing, "bare": check_bare,
-     "untrusted": check_untrusted}[args.check](args.work)
+     "untrusted": check_untrusted, "ensemble": check_ensemble}[args.check](args.work)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
