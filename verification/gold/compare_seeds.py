@@ -22,18 +22,11 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from gold import _num, load_results  # noqa: E402
-from stats import mean_sd, welch  # noqa: E402
-
-# Two-sided 95 % quantiles of Student's t by degrees of freedom (1-30); the normal beyond.
-T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-       2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-       2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
-
+from stats import mean_sd, t_quantile, welch  # noqa: E402
 
 def t95(dof):
-    """The quantile at the largest tabulated integer dof not above `dof` (conservative)."""
-    k = max(1, int(math.floor(dof)))
-    return T95[k - 1] if k <= len(T95) else 1.960
+    """The two-sided 95 % quantile of Student's t at `dof` degrees of freedom (real)."""
+    return t_quantile(0.975, dof)
 
 
 def tolerance_scale(rec):
