@@ -31,7 +31,7 @@ PAPER_RAIN_FIT = 37.7e-3  # m/s, intercept of the paper's linear fit (Fig. 5)
 PAPER_RAIN_EQ8 = 34.6e-3  # m/s, the paper's Eq. (8) value at eps0 = 0.455
 PAPER_FIG3_SIGMAS = 2.0  # Fig. 3's error bars are "twice the standard deviation"
 
-MIN_FIT_POINTS = 4  # the rain-down fit is over >= 4 velocities (verification/suites/README.md; suites.cpp min_points)
+MIN_FIT_POINTS = 4  # the rain-down fit is over >= 4 velocities (verification/suites/README.md; aggregates.cpp min_points)
 STEADY_QUANTITIES = ("steady-voidage", "steady-voidage-u1", "final-voidage-u2")
 NO_DATA_STYLE = dict(ha="center", va="center", fontsize=9, color="0.35", wrap=True,
                      bbox=dict(boxstyle="round", fc="0.95", ec="0.7"))

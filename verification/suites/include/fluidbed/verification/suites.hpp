@@ -1,7 +1,8 @@
 #pragma once
 // The verification suites: each case is one coupled DEM-CFD run (CoupledRun) of a shipped scene
 // with overrides, and the records it yields, each scored against the PBM built on the closure
-// the run uses (scoring.hpp). Case definitions and what each checks: suites.cpp and README.md.
+// the run uses (scoring.hpp). Case definitions and what each checks: catalogue_quick.cpp,
+// catalogue_paper.cpp, studies.cpp and README.md.
 #include <nlohmann/json.hpp>
 
 #include <exception>
@@ -18,7 +19,7 @@ class ParticleBed;
 
 namespace fluidbed::verification {
 
-/// The scenario of a case. Each has one row in the scenario registry (suites.cpp,
+/// The scenario of a case. Each has one row in the scenario registry (scenarios.cpp,
 /// scenarios()): its record name, its scene's inlet, its sampling, its drive hooks and its
 /// analysis (or a runner of its own). A new scenario is one value here, one row there and its
 /// functions; nothing else switches on the kind.
