@@ -91,27 +91,6 @@ std::string utc_now() {
   return buf;
 }
 
-/// The run that produced a results folder, from its results.json: its `campaign` block, or, for
-/// a results.json written before the block existed, its own wall if it ran the cases (at least
-/// the longest case's wall: a rescore's wall is seconds). Null when neither says.
-json campaign_of(const json& results) {
-  if (results.contains("campaign") && results.at("campaign").is_object())
-    return results.at("campaign");
-  if (results.value("rescored", false) || !results.contains("wall_s") ||
-      !results.at("wall_s").is_number())
-    return nullptr;
-  double longest = 0.0;
-  if (results.contains("runs"))
-    for (const auto& [name, run] : results.at("runs").items())
-      if (run.contains("wall_s") && run.at("wall_s").is_number())
-        longest = std::max(longest, run.at("wall_s").get<double>());
-  const double wall = results.at("wall_s").get<double>();
-  if (longest <= 0.0 || wall < longest) return nullptr;
-  return {{"wall_s", wall}, {"commit", results.value("commit", json())},
-          {"jobs", results.value("jobs", json())}, {"executor", results.value("executor", json())},
-          {"started_utc", nullptr}, {"resumes", nullptr}, {"wall_complete", true}};
-}
-
 int run_one(const VerifyOptions& o) {
   fluidbed::parallel::set_max_threads(1);
   for (v::CaseSpec c : v::suite_cases(o.suite))
@@ -210,152 +189,14 @@ void write_theory(const fs::path& out, const json& runs, const std::string& clos
 /// Largest --jobs (cases at a time).
 constexpr int max_jobs = 1024;
 
-/// One realisation of a suite run: its seed (none: the scenes' or --set's), its folder (OUT,
-/// or OUT/seed-<s> with --seeds), the --set arguments of its cases and its task-name prefix.
-struct Realisation {
-  std::optional<std::uint64_t> seed;
-  std::string out;
-  std::vector<std::string> sets;
-  std::string prefix;
-  json earlier_campaign;  // the run that produced the folder's cases, kept by --rescore
-};
-
-/// How the tasks ended, by task name: the count that failed to run, their log tails and their
-/// failure.json (outcome and message).
-struct Ended {
-  int failures_to_run = 0;
-  std::map<std::string, std::string> errors;
-  std::map<std::string, json> failures;
-};
-
-/// This invocation: its wall, its jobs, its executor's name, when it started.
-struct Invocation {
-  double wall_s = 0;
-  int jobs = 0;
-  std::string executor;
-  std::string started_utc;
-};
-
-/// --rescore and --resume: the folder must hold this suite's results, if any; returns the
-/// campaign of the run that produced them (null if none).
-json earlier_campaign_in(const VerifyOptions& o, const fs::path& dir) {
-  if (!o.rescore && !o.resume) return nullptr;
-  const fs::path rj = dir / "results.json";
-  if (!fs::exists(rj)) return nullptr;
-  json old;
-  try {
-    std::ifstream(rj) >> old;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("fluidbed verify: " + rj.string() + " is not readable JSON (" +
-                                e.what() + ")");
-  }
-  const std::string was = old.value("suite", std::string());
-  if (was != o.suite)
-    throw std::invalid_argument("fluidbed verify: " +
-                                std::string(o.rescore ? "--rescore" : "--resume") + " --suite " +
-                                o.suite + ": " + dir.string() + " holds suite '" + was +
-                                "'; give that suite or another --out");
-  return campaign_of(old);
-}
-
-/// The campaign of a realisation's results: the wall of the run that produced its cases. A
-/// rescore keeps the earlier run's; a resume adds its own wall to the earlier invocations' (wall_complete false where an
-/// interrupted invocation wrote no results.json, so its wall is not known); a fresh run is its
-/// own campaign.
-json campaign_for(const VerifyOptions& o, const json& earlier, const Invocation& inv) {
-  if (o.rescore) return earlier;
-  json campaign{{"wall_s", inv.wall_s}, {"commit", fluidbed::solver::commit()}, {"jobs", inv.jobs},
-                {"executor", inv.executor}, {"started_utc", inv.started_utc}, {"resumes", 0},
-                {"wall_complete", !o.resume}};
-  if (o.resume) {
-    const auto number_or = [&](const char* key, double fallback) {
-      return earlier.is_object() && earlier.contains(key) && earlier.at(key).is_number()
-                 ? earlier.at(key).get<double>()
-                 : fallback;
-    };
-    campaign["resumes"] = static_cast<int>(number_or("resumes", 0.0)) + 1;
-    if (earlier.is_object()) {
-      campaign["wall_s"] = number_or("wall_s", 0.0) + inv.wall_s;
-      campaign["started_utc"] = earlier.value("started_utc", json());
-      campaign["wall_complete"] = earlier.value("wall_complete", false);
-    }
-  }
-  return campaign;
-}
-
-/// Gathers one realisation's cases into its results.json (records scored, expectations
-/// applied, the aggregate records, the theory files) and returns it; `print` writes its table
-/// and summary line, else its summary line alone.
-json gather(const VerifyOptions& o, const std::vector<v::CaseSpec>& cases, const Realisation& real,
-            const Ended& ended, const Invocation& inv, bool print) {
+/// Prints one realisation's results: its table of records (`table`) and its summary line.
+void print_realisation(const json& res, const v::Realisation& real, bool table) {
+  const json& records = res.at("cases");
+  const int passed = res.at("passed").get<int>(), mismatches = res.at("unexpected_outcomes").get<int>();
+  const int improvements = res.at("improvements").get<int>();
+  const int failures_to_run = res.at("cases_failed_to_run").get<int>();
   const fs::path out = real.out;
-  std::vector<json> case_jsons;
-  std::map<std::string, json> by_name;
-  std::map<std::string, json> failures;  // by case name
-  json records = json::array(), runs = json::object(), extremes = json::array();
-  int failures_to_run = 0;
-  for (const auto& c : cases) {
-    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
-      continue;
-    const std::string task = real.prefix + c.name;
-    if (ended.failures.count(task)) failures[c.name] = ended.failures.at(task);
-    if (ended.errors.count(task)) ++failures_to_run;
-    const fs::path cj = out / "cases" / c.name / "case.json";
-    if (!fs::exists(cj)) {
-      const std::string scenario = v::scenario_name(c.kind);
-      records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
-                         {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
-                         {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},
-                         {"tolerance_reason", "the case must run"}, {"pass", false},
-                         {"expected", c.trade ? "info" : "pass"}, {"wall_s", nullptr},
-                         {"run_error", ended.errors.count(task) ? ended.errors.at(task)
-                                                                : std::string("no case.json")}});
-      continue;
-    }
-    json j;
-    std::ifstream(cj) >> j;
-    for (const auto& r : j.at("records")) records.push_back(r);
-    runs[c.name] = j.at("run");
-    if (j.contains("extreme")) extremes.push_back(j.at("extreme"));
-    by_name[c.name] = j;
-    case_jsons.push_back(j);
-  }
-  for (auto& r : v::aggregate_records(case_jsons)) records.push_back(r);
-  std::set<std::string> regime_cases;
-  for (const auto& c : cases)
-    if (c.kind == v::Kind::regime) regime_cases.insert(c.name);
-  write_theory(out, runs, o.closure, regime_cases);
-  // A regression (an expected pass that fails, a scatter-limited record or an expected failure
-  // off its range) is an error; an expected failure that now passes is an improvement,
-  // reported so that its expectation can be updated.
-  int mismatches = 0, improvements = 0, passed = 0;
-  for (const auto& r : records) {
-    const bool pass = r.at("pass").get<bool>();
-    passed += pass;
-    if (v::is_regression(r)) ++mismatches;
-    if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
-  }
-  json res{{"schema_version", 1},  // reports/report_data.py validates against it
-           {"suite", o.suite},
-           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
-           {"commit", fluidbed::solver::commit()},
-           {"wall_s", inv.wall_s},
-           {"rescored", o.rescore},
-           {"campaign", campaign_for(o, real.earlier_campaign, inv)},
-           {"jobs", inv.jobs},
-           {"executor", inv.executor},
-           {"realisations", 1},
-           {"seed", real.seed ? json(*real.seed) : json()},
-           {"passed", passed},
-           {"records", records.size()},
-           {"unexpected_outcomes", mismatches},
-           {"improvements", improvements},
-           {"cases", records},
-           {"runs", runs}};
-  if (o.suite == "trade") res["trade"] = v::trade_table(cases, by_name, failures);
-  if (o.suite == "extremes") res["extremes"] = extremes;
-  std::ofstream(out / "results.json") << res.dump(2) << '\n';
-  if (print) {
+  if (table) {
     std::printf("\n%-52s %12s %12s %8s %8s %s\n", "record", "measured", "theory", "error", "tol", "");
     for (const auto& r : records) {
       auto num = [&](const char* k) { return r.at(k).is_number() ? r.at(k).get<double>() : NAN; };
@@ -378,56 +219,28 @@ json gather(const VerifyOptions& o, const std::vector<v::CaseSpec>& cases, const
   std::printf("[verify] %s%d of %zu records pass, %d regressions, %d expected failures now "
               "pass, %d cases failed to run (%s); %.0f s wall; %s\n",
               who.c_str(), passed, records.size(), mismatches, improvements,
-              failures_to_run, label.c_str(), inv.wall_s, (out / "results.json").c_str());
-  return res;
+              failures_to_run, label.c_str(), res.at("wall_s").get<double>(),
+              (out / "results.json").c_str());
 }
 
 /// The confidence of the ensembles' intervals.
 constexpr double ensemble_confidence = 0.95;
 
-/// OUT/results.json of a --seeds run: the ensemble of every record over the realisations
-/// (campaign.hpp), printed with its mean, interval and verdict. Returns the regressions.
-int write_ensemble(const VerifyOptions& o, const std::vector<std::pair<std::uint64_t, json>>& per_seed,
-                   const Invocation& inv) {
-  const auto records = v::ensemble_records(per_seed, ensemble_confidence);
-  int regressions = 0, passed = 0, failed = 0, undecided = 0, improvements = 0;
-  json seeds = json::array(), folders = json::object();
-  for (const auto& [seed, res] : per_seed) {
-    seeds.push_back(seed);
-    folders[std::to_string(seed)] = v::seed_folder(seed);
-  }
-  for (const auto& r : records) {
-    const std::string verdict = r.at("verdict").get<std::string>();
-    passed += verdict == "pass";
-    failed += verdict == "fail";
-    undecided += verdict == "undecided";
-    regressions += v::is_ensemble_regression(r);
-    improvements += r.value("expected", std::string()) == "fail" && verdict == "pass";
-  }
-  json res{{"schema_version", 1},
-           {"suite", o.suite},
-           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
-           {"commit", fluidbed::solver::commit()},
-           {"wall_s", inv.wall_s},
-           {"rescored", o.rescore},
-           {"jobs", inv.jobs},
-           {"executor", inv.executor},
-           {"realisations", per_seed.size()},
-           {"seeds", seeds},
-           {"seed_folders", folders},
-           {"confidence", ensemble_confidence},
-           {"passed", passed},
-           {"failed", failed},
-           {"undecided", undecided},
-           {"records", records.size()},
-           {"unexpected_outcomes", regressions},
-           {"improvements", improvements},
-           {"cases", records}};
-  const fs::path rj = fs::path(o.out) / "results.json";
-  std::ofstream(rj) << res.dump(2) << '\n';
+/// Prints a --seeds run's ensemble (v::ensemble_results): every record with its mean, interval
+/// and verdict, and the summary line.
+void print_ensemble(const json& res, const fs::path& rj) {
+  const json& records = res.at("cases");
+  const json& seeds = res.at("seeds");
+  const std::size_t n_seeds = seeds.size();
+  const int passed = res.at("passed").get<int>(), failed = res.at("failed").get<int>();
+  const int undecided = res.at("undecided").get<int>();
+  const int regressions = res.at("unexpected_outcomes").get<int>();
+  const int improvements = res.at("improvements").get<int>();
+  const double confidence = res.at("confidence").get<double>();
+
   std::printf("\n%zu realisations (particles.seed %s), each record's deviation from theory d "
               "(relative records: (m - t)/|t|) as its mean +- the %.0f %% interval:\n",
-              per_seed.size(), seeds.dump().c_str(), 100 * ensemble_confidence);
+              n_seeds, seeds.dump().c_str(), 100 * confidence);
   std::printf("%-50s %3s %12s %12s %21s %8s %s\n", "record", "n", "mean", "theory", "d +- interval",
               "tol", "verdict");
   for (const auto& r : records) {
@@ -452,9 +265,8 @@ int write_ensemble(const VerifyOptions& o, const std::vector<std::pair<std::uint
   }
   std::printf("[verify] %zu records over %zu realisations: %d pass, %d fail, %d undecided; %d "
               "regressions, %d expected failures now pass; %.0f s wall; %s\n",
-              records.size(), per_seed.size(), passed, failed, undecided, regressions,
-              improvements, inv.wall_s, rj.c_str());
-  return regressions;
+              records.size(), n_seeds, passed, failed, undecided, regressions,
+              improvements, res.at("wall_s").get<double>(), rj.c_str());
 }
 
 
@@ -517,7 +329,8 @@ int run_suite(const VerifyOptions& o) {
   }
   // The realisations: one (the scene's seed, or --set's) into OUT itself; with --seeds, each
   // seed into OUT/seed-<s>/ with particles.seed=<s> after the other --set arguments.
-  std::vector<Realisation> reals;
+  const v::CampaignOptions copt{o.suite, o.closure, o.select, o.rescore, o.resume};
+  std::vector<v::Realisation> reals;
   if (!o.seeds_given) {
     reals.push_back({std::nullopt, o.out, o.sets, "", nullptr});
   } else {
@@ -527,7 +340,7 @@ int run_suite(const VerifyOptions& o) {
         throw std::invalid_argument("fluidbed verify: --set " + a + " with --seeds " +
                                     o.seeds_text + ": give the seeds in one of them");
     for (const auto s : seeds) {
-      Realisation r{s, o.out, o.sets, "", nullptr};
+      v::Realisation r{s, o.out, o.sets, "", nullptr};
       r.sets.push_back("particles.seed=" + std::to_string(s));
       if (seeds.size() > 1) {
         r.out = (fs::path(o.out) / v::seed_folder(s)).string();
@@ -537,9 +350,8 @@ int run_suite(const VerifyOptions& o) {
     }
   }
   const bool ensemble = reals.size() > 1;
-  for (auto& r : reals) r.earlier_campaign = earlier_campaign_in(o, r.out);
-  if (ensemble && (o.rescore || o.resume))
-    earlier_campaign_in(o, o.out);  // the ensemble's own results.json: the same suite
+  for (auto& r : reals) r.earlier_campaign = v::earlier_campaign_in(copt, r.out);
+  if (ensemble) (void)v::earlier_campaign_in(copt, o.out);  // its own results.json: the same suite
   const fs::path out = o.out;
   // Local cases run the running binary itself (/proc/self/exe: the same file even if it is
   // rebuilt meanwhile); Slurm tasks a copy of it in OUT/slurm/.
@@ -625,7 +437,7 @@ int run_suite(const VerifyOptions& o) {
               ensemble ? (" (" + std::to_string(reals.size()) + " realisations)").c_str() : "",
               executor->describe().c_str(), out.c_str());
   std::fflush(stdout);
-  Ended ended;
+  v::Ended ended;
   std::vector<std::string> running;
   executor->run(
       tasks,
@@ -654,11 +466,16 @@ int run_suite(const VerifyOptions& o) {
         std::fflush(stdout);
       });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Invocation inv{wall, jobs, executor->name(), started_utc};
+  const v::Invocation inv{wall, jobs, executor->name(), started_utc};
+  std::set<std::string> regime_cases;
+  for (const auto& c : cases)
+    if (c.kind == v::Kind::regime) regime_cases.insert(c.name);
   std::vector<std::pair<std::uint64_t, json>> per_seed;
   int mismatches = 0;
   for (const auto& r : reals) {
-    const json res = gather(o, cases, r, ended, inv, !ensemble);
+    const json res = v::gather_realisation(copt, cases, r, ended, inv);
+    write_theory(r.out, res.at("runs"), o.closure, regime_cases);
+    print_realisation(res, r, !ensemble);
     per_seed.emplace_back(r.seed.value_or(0), res);
     mismatches += res.at("unexpected_outcomes").get<int>();
   }
@@ -667,8 +484,9 @@ int run_suite(const VerifyOptions& o) {
     if (o.suite == "trade") return mismatches ? 1 : 0;
     return ended.failures_to_run ? 2 : (mismatches ? 1 : 0);
   }
-  const int regressions = write_ensemble(o, per_seed, inv);
-  return ended.failures_to_run ? 2 : (regressions ? 1 : 0);
+  const json ens = v::ensemble_results(copt, per_seed, inv, o.out);
+  print_ensemble(ens, fs::path(o.out) / "results.json");
+  return ended.failures_to_run ? 2 : (ens.at("unexpected_outcomes").get<int>() ? 1 : 0);
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 #include "fluidbed/verification/campaign.hpp"
 
 #include "fluidbed/verification/ensemble.hpp"
+#include "fluidbed/solver/version.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -14,6 +17,7 @@
 namespace fluidbed::verification {
 
 using json = nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -189,6 +193,183 @@ bool is_ensemble_regression(const json& r) {
   const json& range = r.contains("expected_range") ? r.at("expected_range") : json();
   if (!std::isfinite(m) || !range.is_array() || range.size() != 2) return true;
   return !(range[0].get<double>() <= m && m <= range[1].get<double>());
+}
+
+/// The run that produced a results folder, from its results.json: its `campaign` block, or, for
+/// a results.json written before the block existed, its own wall if it ran the cases (at least
+/// the longest case's wall: a rescore's wall is seconds). Null when neither says.
+json campaign_of(const json& results) {
+  if (results.contains("campaign") && results.at("campaign").is_object())
+    return results.at("campaign");
+  if (results.value("rescored", false) || !results.contains("wall_s") ||
+      !results.at("wall_s").is_number())
+    return nullptr;
+  double longest = 0.0;
+  if (results.contains("runs"))
+    for (const auto& [name, run] : results.at("runs").items())
+      if (run.contains("wall_s") && run.at("wall_s").is_number())
+        longest = std::max(longest, run.at("wall_s").get<double>());
+  const double wall = results.at("wall_s").get<double>();
+  if (longest <= 0.0 || wall < longest) return nullptr;
+  return {{"wall_s", wall}, {"commit", results.value("commit", json())},
+          {"jobs", results.value("jobs", json())}, {"executor", results.value("executor", json())},
+          {"started_utc", nullptr}, {"resumes", nullptr}, {"wall_complete", true}};
+}
+
+json earlier_campaign_in(const CampaignOptions& o, const std::filesystem::path& dir) {
+  if (!o.rescore && !o.resume) return nullptr;
+  const fs::path rj = dir / "results.json";
+  if (!fs::exists(rj)) return nullptr;
+  json old;
+  try {
+    std::ifstream(rj) >> old;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("fluidbed verify: " + rj.string() + " is not readable JSON (" +
+                                e.what() + ")");
+  }
+  const std::string was = old.value("suite", std::string());
+  if (was != o.suite)
+    throw std::invalid_argument("fluidbed verify: " +
+                                std::string(o.rescore ? "--rescore" : "--resume") + " --suite " +
+                                o.suite + ": " + dir.string() + " holds suite '" + was +
+                                "'; give that suite or another --out");
+  return campaign_of(old);
+}
+
+/// The campaign of a realisation's results: the wall of the run that produced its cases. A
+/// rescore keeps the earlier run's; a resume adds its own wall to the earlier invocations' (wall_complete false where an
+/// interrupted invocation wrote no results.json, so its wall is not known); a fresh run is its
+/// own campaign.
+json campaign_for(const CampaignOptions& o, const json& earlier, const Invocation& inv) {
+  if (o.rescore) return earlier;
+  json campaign{{"wall_s", inv.wall_s}, {"commit", fluidbed::solver::commit()}, {"jobs", inv.jobs},
+                {"executor", inv.executor}, {"started_utc", inv.started_utc}, {"resumes", 0},
+                {"wall_complete", !o.resume}};
+  if (o.resume) {
+    const auto number_or = [&](const char* key, double fallback) {
+      return earlier.is_object() && earlier.contains(key) && earlier.at(key).is_number()
+                 ? earlier.at(key).get<double>()
+                 : fallback;
+    };
+    campaign["resumes"] = static_cast<int>(number_or("resumes", 0.0)) + 1;
+    if (earlier.is_object()) {
+      campaign["wall_s"] = number_or("wall_s", 0.0) + inv.wall_s;
+      campaign["started_utc"] = earlier.value("started_utc", json());
+      campaign["wall_complete"] = earlier.value("wall_complete", false);
+    }
+  }
+  return campaign;
+}
+
+json gather_realisation(const CampaignOptions& o, const std::vector<CaseSpec>& cases,
+                        const Realisation& real, const Ended& ended, const Invocation& inv) {
+  const fs::path out = real.out;
+  std::vector<json> case_jsons;
+  std::map<std::string, json> by_name;
+  std::map<std::string, json> failures;  // by case name
+  json records = json::array(), runs = json::object(), extremes = json::array();
+  int failures_to_run = 0;
+  for (const auto& c : cases) {
+    if (!o.select.empty() && std::find(o.select.begin(), o.select.end(), c.name) == o.select.end())
+      continue;
+    const std::string task = real.prefix + c.name;
+    if (ended.failures.count(task)) failures[c.name] = ended.failures.at(task);
+    if (ended.errors.count(task)) ++failures_to_run;
+    const fs::path cj = out / "cases" / c.name / "case.json";
+    if (!fs::exists(cj)) {
+      const std::string scenario = scenario_name(c.kind);
+      records.push_back({{"name", c.name + "/run"}, {"case", c.name}, {"scenario", scenario},
+                         {"quantity", "run"}, {"measured", nullptr}, {"theory", nullptr},
+                         {"paper", nullptr}, {"error", nullptr}, {"tolerance", nullptr},
+                         {"tolerance_reason", "the case must run"}, {"pass", false},
+                         {"expected", c.trade ? "info" : "pass"}, {"wall_s", nullptr},
+                         {"run_error", ended.errors.count(task) ? ended.errors.at(task)
+                                                                : std::string("no case.json")}});
+      continue;
+    }
+    json j;
+    std::ifstream(cj) >> j;
+    for (const auto& r : j.at("records")) records.push_back(r);
+    runs[c.name] = j.at("run");
+    if (j.contains("extreme")) extremes.push_back(j.at("extreme"));
+    by_name[c.name] = j;
+    case_jsons.push_back(j);
+  }
+  for (auto& r : aggregate_records(case_jsons)) records.push_back(r);
+  // A regression (an expected pass that fails, a scatter-limited record or an expected failure
+  // off its range) is an error; an expected failure that now passes is an improvement,
+  // reported so that its expectation can be updated.
+  int mismatches = 0, improvements = 0, passed = 0;
+  for (const auto& r : records) {
+    const bool pass = r.at("pass").get<bool>();
+    passed += pass;
+    if (is_regression(r)) ++mismatches;
+    if (r.at("expected").get<std::string>() == "fail" && pass) ++improvements;
+  }
+  json res{{"schema_version", 1},  // reports/report_data.py validates against it
+           {"suite", o.suite},
+           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
+           {"commit", fluidbed::solver::commit()},
+           {"wall_s", inv.wall_s},
+           {"rescored", o.rescore},
+           {"campaign", campaign_for(o, real.earlier_campaign, inv)},
+           {"jobs", inv.jobs},
+           {"executor", inv.executor},
+           {"realisations", 1},
+           {"seed", real.seed ? json(*real.seed) : json()},
+           {"passed", passed},
+           {"records", records.size()},
+           {"cases_failed_to_run", failures_to_run},
+           {"unexpected_outcomes", mismatches},
+           {"improvements", improvements},
+           {"cases", records},
+           {"runs", runs}};
+  if (o.suite == "trade") res["trade"] = trade_table(cases, by_name, failures);
+  if (o.suite == "extremes") res["extremes"] = extremes;
+  std::ofstream(out / "results.json") << res.dump(2) << '\n';
+  return res;
+}
+
+json ensemble_results(const CampaignOptions& o,
+                      const std::vector<std::pair<std::uint64_t, json>>& per_seed,
+                      const Invocation& inv, const std::filesystem::path& out_dir,
+                      double confidence) {
+  const auto records = ensemble_records(per_seed, confidence);
+  int regressions = 0, passed = 0, failed = 0, undecided = 0, improvements = 0;
+  json seeds = json::array(), folders = json::object();
+  for (const auto& [seed, res] : per_seed) {
+    seeds.push_back(seed);
+    folders[std::to_string(seed)] = seed_folder(seed);
+  }
+  for (const auto& r : records) {
+    const std::string verdict = r.at("verdict").get<std::string>();
+    passed += verdict == "pass";
+    failed += verdict == "fail";
+    undecided += verdict == "undecided";
+    regressions += is_ensemble_regression(r);
+    improvements += r.value("expected", std::string()) == "fail" && verdict == "pass";
+  }
+  json res{{"schema_version", 1},
+           {"suite", o.suite},
+           {"closure", o.closure.empty() ? json("scene default") : json(o.closure)},
+           {"commit", fluidbed::solver::commit()},
+           {"wall_s", inv.wall_s},
+           {"rescored", o.rescore},
+           {"jobs", inv.jobs},
+           {"executor", inv.executor},
+           {"realisations", per_seed.size()},
+           {"seeds", seeds},
+           {"seed_folders", folders},
+           {"confidence", confidence},
+           {"passed", passed},
+           {"failed", failed},
+           {"undecided", undecided},
+           {"records", records.size()},
+           {"unexpected_outcomes", regressions},
+           {"improvements", improvements},
+           {"cases", records}};
+  std::ofstream(out_dir / "results.json") << res.dump(2) << '\n';
+  return res;
 }
 
 }  // namespace fluidbed::verification
