@@ -5,4 +5,5 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FLUIDBED_BUILD:-$here/build}"
 "$here/ci/setup.sh" "$build"
 cd "$build"
-ctest --output-on-failure -j "${FLUIDBED_JOBS:-$(nproc)}" --timeout 1200
+# Tests labelled `long` (a second build, campaign-scale checks) run with `ctest -L long`.
+ctest --output-on-failure -j "${FLUIDBED_JOBS:-$(nproc)}" --timeout 1200 -LE long

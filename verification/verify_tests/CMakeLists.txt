@@ -50,3 +50,16 @@ add_test(NAME "verify:paper-gold-rescore"
 # against the t tables.
 add_test(NAME "verify:gold-stats"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_stats.py)
+# The ensemble gold catches a biased physics (the glass column at a seed outside the gold's,
+# viscosity 5 % high) on every record whose PBM value moves beyond 1.5 critical differences.
+add_test(NAME "verify:gold-catches-bias"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_gold_bias.py
+                 $<TARGET_FILE:fluidbed> ${CMAKE_BINARY_DIR}/verify-gold-bias)
+set_tests_properties("verify:gold-catches-bias" PROPERTIES TIMEOUT 900 COST 200)
+# A build with fused multiply-adds (only the round-off moves) passes every quick record against
+# the gold ensemble with no re-blessing. Long (a second build and a quick suite, ~10 min on
+# 2 cores): label `long`, run with `ctest -L long`; the test command leaves it out.
+add_test(NAME "verify:roundoff-build-not-flagged"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_roundoff_build.py
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/roundoff-build)
+set_tests_properties("verify:roundoff-build-not-flagged" PROPERTIES TIMEOUT 3600 LABELS long)
