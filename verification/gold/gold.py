@@ -85,6 +85,15 @@ def gold_path(suite, given):
     return given or os.path.join(HERE, f"{suite}.json")
 
 
+def write_gold(gold, given):
+    """Writes a gold object to `given` or verification/gold/<suite>.json; returns the path."""
+    path = gold_path(gold.get("suite"), given)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(gold, f, indent=2, sort_keys=True)
+        f.write("\n")
+    return path
+
+
 def bless(args):
     res = load_results(args.dir)
     records = {}
@@ -102,10 +111,7 @@ def bless(args):
             "blessed": datetime.date.today().isoformat(), "reason": args.reason,
             "band_rule": __doc__.split("Bands (band_of): ")[1].split(" Re-blessing")[0]
             .replace("\n", " "), "records": records}
-    path = gold_path(res.get("suite"), args.gold)
-    with open(path, "w", encoding="utf-8") as f:
-        json.dump(gold, f, indent=2, sort_keys=True)
-        f.write("\n")
+    path = write_gold(gold, args.gold)
     print(f"gold: blessed {len(records)} records of suite {gold['suite']} at commit "
           f"{gold['commit']} into {path}: {args.reason}")
     return 0
@@ -195,10 +201,7 @@ def bless_ensemble(args):
             "sd_floor_fraction": SD_FLOOR,
             "rule": __doc__.split("Ensemble gold (schema 2; quick.json). ")[1].split("\n\n")[0]
             .replace("\n", " "), "records": records}
-    path = gold_path(res.get("suite"), args.gold)
-    with open(path, "w", encoding="utf-8") as f:
-        json.dump(gold, f, indent=2, sort_keys=True)
-        f.write("\n")
+    path = write_gold(gold, args.gold)
     print(f"gold: blessed the ensembles of {len(records)} records of suite {gold['suite']} over "
           f"seeds {gold['seeds']} at commit {gold['commit']} into {path}: {args.reason}")
     return 0
