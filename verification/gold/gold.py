@@ -16,7 +16,10 @@ run over all N records together (Bonferroni: alpha = FALSE_ALARM / N per record,
   k realisations (a --seeds run, mean x, deviation s_x): where |x - m| exceeds Welch's
     critical difference at alpha.
 s' = max(s, SD_FLOOR x the record's tolerance scale): a record whose seeds agree (a
-deterministic value) is held to a hundredth of its tolerance, not to zero. Values must stay
+deterministic value) is held to a hundredth of its tolerance, not to zero. The same test is
+made on each realisation's deviation from its own theory ((m - t)/|t| or m - t), which cancels
+what the theory tracks of a realisation (its packed voidage moves a packed line's slope by
+10 %), each of the two at alpha/2. Values must stay
 null where the gold's are null. Each record also holds what one realisation scores
 (one_seed: pass or fail where the prediction interval of its deviation from theory lies
 wholly inside or outside the tolerance, "either" where it straddles it: a scatter-limited
@@ -150,12 +153,17 @@ def one_seed_outcome(g, alpha):
     """What one new realisation of the record scores: "pass" or "fail" where the prediction
     interval of its deviation (at alpha) lies wholly inside or outside the acceptance, "either"
     where it straddles a limit (a scatter-limited record: one seed passes or fails by chance);
-    None where the record is not scored on a deviation (an outcome, a null value)."""
+    identical realisations decide as one; None where the record is not scored on a deviation
+    (an outcome, a null value)."""
     devs = g["deviations"]
     if not devs or any(d is None for d in devs) or len(devs) < 2:
         return None
     m, sd = stats.mean_sd(devs)
     kind, tol = g.get("error_kind"), g.get("tolerance")
+    if sd == 0:  # identical realisations (a regime flag, a bracket): decided as one
+        if kind == "upper-bound":
+            return "pass" if m < 0 else "fail"
+        return ("pass" if abs(m) <= tol else "fail") if _num(tol) else None
     floor = SD_FLOOR * (tol if kind != "upper-bound" and _num(tol) and tol > 0 else max(abs(m), 1e-12))
     h = stats.prediction_half_width(max(sd, floor), len(devs), alpha)
     lo, hi = m - h, m + h
@@ -185,7 +193,14 @@ def bless_ensemble(args):
         m, sd = stats.mean_sd(num) if num else (None, None)
         floor = SD_FLOOR * scale if scale else (1e-9 * max(1.0, abs(m)) if num else None)
         devs = [deviation(r, x, t) for x, t in zip(vals, e.get("theory", []))]
+        dnum = [d for d in devs if d is not None]
+        d_mean, d_sd = stats.mean_sd(dnum) if len(dnum) == len(vals) and dnum else (None, None)
+        tol = r.get("tolerance")
+        d_floor = (SD_FLOOR * tol if r.get("error_kind") != "upper-bound" and _num(tol) and tol > 0
+                   else 1e-9 * max(1.0, abs(d_mean or 0.0)))
         records[r["name"]] = {
+            "deviation_mean": d_mean, "deviation_sd": d_sd,
+            "deviation_floor": d_floor if d_mean is not None else None,
             "n": len(vals), "seeds": e.get("seeds"), "values": vals, "mean": m, "sd": sd,
             "deviations": devs, "one_seed": None,
             "sd_floor": floor, "tolerance_scale": scale, "error_kind": r.get("error_kind"),
@@ -216,13 +231,22 @@ def _sd_used(g):
     return max(g["sd"] or 0.0, g["sd_floor"] or 0.0)
 
 
-def ensemble_critical(g, alpha, k=1, sd_new=None):
-    """The largest |mean of k new realisations - gold mean| that is not a regression."""
-    s = _sd_used(g)
+def ensemble_critical(g, alpha, k=1, sd_new=None, of="measured"):
+    """The largest |mean of k new realisations - gold mean| that is not a regression, of the
+    measured values or (of="deviation") of their deviations from theory."""
+    sd, floor = ((g["sd"], g["sd_floor"]) if of == "measured"
+                 else (g["deviation_sd"], g["deviation_floor"]))
+    s = max(sd or 0.0, floor or 0.0)
     if k <= 1:
         return stats.prediction_half_width(s, g["n"], alpha)
-    return stats.mean_test_half_width(s, g["n"], max(sd_new or 0.0, g["sd_floor"] or 0.0), k,
-                                      alpha)
+    return stats.mean_test_half_width(s, g["n"], max(sd_new or 0.0, floor or 0.0), k, alpha)
+
+
+def _tests(g):
+    """The comparisons a gold record takes: its measured values and, where the gold holds
+    them at every seed, their deviations from theory (which cancel what the theory tracks of a
+    realisation, such as its packed voidage); each at half the record's false-alarm rate."""
+    return ["measured"] + (["deviation"] if g.get("deviation_mean") is not None else [])
 
 
 def compare_ensemble(results, gold, subset=False):
@@ -251,14 +275,27 @@ def compare_ensemble(results, gold, subset=False):
             if g.get("measured_everywhere"):
                 problems.append(f"{name}: not measured now ({vals}), measured at every gold seed")
             continue
-        m_now, sd_now = stats.mean_sd(num)
-        crit = ensemble_critical(g, alpha, len(num), sd_now)
-        if abs(m_now - g["mean"]) > crit:
-            what = "measured" if len(num) == 1 else f"mean of {len(num)} realisations"
-            problems.append(
-                f"{name}: {what} {m_now:.6g} is off the gold ensemble {g['mean']:.6g} "
-                f"(n {g['n']}, sd {g['sd']:.3g}) by {abs(m_now - g['mean']):.3g}, beyond "
-                f"{crit:.3g} (false-alarm rate {alpha:.2g} per record)")
+        theories = r.get("ensemble", {}).get("theory") if k_run > 1 else [r.get("theory")]
+        tests = _tests(g)
+        a = alpha / len(tests)
+        for of in tests:
+            if of == "measured":
+                xs, ref, sd_ref = num, g["mean"], g["sd"]
+            else:
+                xs = [deviation(g, x, t) for x, t in zip(vals, theories or [])]
+                if len(xs) != len(num) or any(x is None for x in xs):
+                    problems.append(f"{name}: no deviation from theory now, one at every gold seed")
+                    continue
+                ref, sd_ref = g["deviation_mean"], g["deviation_sd"]
+            m_now, sd_now = stats.mean_sd(xs)
+            crit = ensemble_critical(g, a, len(xs), sd_now, of)
+            if abs(m_now - ref) > crit:
+                what = ("" if of == "measured" else "deviation from theory, ") + (
+                    "measured" if len(xs) == 1 else f"mean of {len(xs)} realisations")
+                problems.append(
+                    f"{name}: {what} {m_now:.6g} is off the gold ensemble {ref:.6g} (n "
+                    f"{g['n']}, sd {sd_ref:.3g}) by {abs(m_now - ref):.3g}, beyond {crit:.3g} "
+                    f"(false-alarm rate {a:.2g} per test)")
     return problems
 
 
@@ -266,6 +303,10 @@ def seeds_note(results, gold):
     """A line where the run's realisations overlap the gold's seeds or differ from them."""
     gs = set(gold.get("seeds") or [])
     rs = results.get("seeds") or ([results["seed"]] if results.get("seed") is not None else [])
+    if not rs:  # a one-realisation run with --set particles.seed=N: its runs' overrides say
+        found = {o.split("=", 1)[1] for run in (results.get("runs") or {}).values()
+                 for o in run.get("overrides", []) if o.startswith("particles.seed=")}
+        rs = [int(x) for x in found if x.isdigit()] if len(found) == 1 else []
     if not rs:
         return "the run's seed is not recorded (the scenes' own, seed 1 unless --set)"
     same = sorted(set(rs) & gs)
@@ -281,18 +322,32 @@ def power(args):
     alpha = _alpha(gold)
     print(f"{args.gold}: {len(gold['records'])} records, seeds {gold.get('seeds')}, "
           f"false-alarm rate {gold.get('false_alarm')} per run ({alpha:.2g} per record)")
+    print("bias@k: the shift of the measured value that k realisations detect half of the time"
+          " (and over the tolerance scale); dev@k: the same of the deviation from theory, in"
+          " tolerances")
     print(f"{'record':52s} {'n':>3s} {'sd':>10s} {'sd/tol':>7s} {'bias@1':>9s} "
-          f"{'/tol':>6s} {'bias@' + str(POWER_SEEDS):>9s} {'/tol':>6s} verdict")
+          f"{'/tol':>6s} {'bias@' + str(POWER_SEEDS):>9s} {'/tol':>6s} {'dev@1':>6s} "
+          f"{'dev@' + str(POWER_SEEDS):>6s} verdict")
     for name, g in sorted(gold["records"].items()):
         if g.get("measured_nowhere") or not g.get("measured_everywhere"):
             print(f"{name:52s} {g['n']:3d}  (not measured at every seed: compared as null or skipped)")
             continue
-        b1 = ensemble_critical(g, alpha, 1)
-        bk = ensemble_critical(g, alpha, POWER_SEEDS, g["sd"])
+        a = alpha / len(_tests(g))
+        b1 = ensemble_critical(g, a, 1)
+        bk = ensemble_critical(g, a, POWER_SEEDS, g["sd"])
         sc = g.get("tolerance_scale")
         rel = (lambda x: f"{x / sc:6.2f}") if sc else (lambda x: "     -")
-        print(f"{name:52s} {g['n']:3d} {g['sd']:10.3g} {rel(g['sd'])} {b1:9.3g} {rel(b1)} "
-              f"{bk:9.3g} {rel(bk)} {g.get('verdict')}")
+        line = (f"{name:52s} {g['n']:3d} {g['sd']:10.3g} {rel(g['sd'])} {b1:9.3g} {rel(b1)} "
+                f"{bk:9.3g} {rel(bk)}")
+        if "deviation" in _tests(g):
+            tol = g.get("tolerance") or 0.0
+            d1 = ensemble_critical(g, a, 1, of="deviation")
+            dk = ensemble_critical(g, a, POWER_SEEDS, g["deviation_sd"], of="deviation")
+            drel = (lambda x: f"{x / tol:6.2f}") if tol else (lambda x: "     -")
+            line += f" {drel(d1)} {drel(dk)}"
+        else:
+            line += "      -      -"
+        print(line + f" {g.get('verdict')}")
     return 0
 
 
@@ -339,7 +394,8 @@ def compare_cmd(args):
     if gold.get("schema_version") == 2:
         print("gold: " + seeds_note(res, gold))
     print(f"gold ({path}, blessed {gold.get('blessed')} at {gold.get('commit')}: "
-          f"{gold.get('reason')}): {len(gold['records'])} records, {len(problems)} off their band")
+          f"{gold.get('reason')}): {len(gold['records'])} records, {len(problems)} off "
+          + ("the gold ensemble" if gold.get("schema_version") == 2 else "their band"))
     if problems and gold.get("schema_version") == 2:
         print("If the change is intended: run the suite at the gold's seeds (fluidbed verify "
               f"--seeds {','.join(str(x) for x in gold.get('seeds') or [])} --out DIR) and /usr/bin/python3 "

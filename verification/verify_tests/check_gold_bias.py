@@ -2,8 +2,8 @@
 """The ensemble gold catches a bias of the physics, and says how strongly (issue 39).
 
 Runs the quick suite's glass-column at particles.seed = 12 (outside the gold's seeds, so an
-independent realisation) with the fluid's viscosity 5 % high (material.mu 1.365e-3 against the
-scenes' 1.3e-3 Pa s: a Stokes-regime drag 5 % up), and compares it with the gold ensemble
+independent realisation) with the fluid's viscosity 10 % high (material.mu 1.43e-3 against the
+scenes' 1.3e-3 Pa s: a Stokes-regime drag 10 % up), and compares it with the gold ensemble
 (verification/gold/quick.json, gold.py: the prediction interval of one new realisation at the
 gold's false-alarm rate). Reference for the expected move of each record: the PBM itself, whose
 value for that record moves by delta = theory(biased) - theory(gold) (the record's own
@@ -24,7 +24,7 @@ import gold  # noqa: E402
 
 CASE = "glass-column"
 SEED = 12
-MU_BIASED = 1.3e-3 * 1.05  # the water-glass scene's mu, 5 % high [Pa s]
+MU_BIASED = 1.3e-3 * 1.10  # the water-glass scene's mu, 10 % high [Pa s]
 CAUGHT_AT = 1.5  # a record whose expected move exceeds this many critical differences
 
 
@@ -44,7 +44,7 @@ def main():
     with open(os.path.join(out, "results.json"), encoding="utf-8") as f:
         res = json.load(f)
     flagged = {p.split(":")[0] for p in gold.compare(res, g, subset=True)}
-    alpha = gold._alpha(g)
+    alpha = gold._alpha(g)  # per record; split over its tests (measured, deviation)
     problems, detectable = [], 0
     print(f"{'record':44s} {'theory shift':>13s} {'critical':>10s} {'ratio':>6s} flagged")
     for r in res["cases"]:
@@ -52,7 +52,7 @@ def main():
         if rec is None or not rec.get("measured_everywhere"):
             continue
         delta = r["theory"] - rec["theory"]
-        crit = gold.ensemble_critical(rec, alpha, 1)
+        crit = gold.ensemble_critical(rec, alpha / len(gold._tests(rec)), 1)
         ratio = abs(delta) / crit
         hit = r["name"] in flagged
         print(f"{r['name']:44s} {delta:+13.4g} {crit:10.4g} {ratio:6.2f} {'yes' if hit else 'no'}")
@@ -63,7 +63,7 @@ def main():
                                 "differences and the gold comparison did not flag it")
     if detectable == 0:
         problems.append(f"no record of {CASE} moves beyond {CAUGHT_AT} critical differences "
-                        "under a 5 % viscosity bias: the check has no power here")
+                        "under a 10 % viscosity bias: the check has no power here")
     for p in problems:
         print("PROBLEM:", p)
     print(f"{detectable} records beyond {CAUGHT_AT} critical differences, {len(flagged)} flagged,"

@@ -9,7 +9,8 @@ expected to score, or when a measured value is off the gold ensemble
 change is intended). The outcome one realisation scores is the gold's `one_seed` (what the
 numbers say: pass or fail, or either where the prediction interval of its deviation straddles
 the tolerance, a scatter-limited record); a bounded expected failure (`expected` fail) must
-fail within its range. Usage: check_quick_suite.py FLUIDBED DIR
+fail within its range. Usage: check_quick_suite.py FLUIDBED DIR [VERIFY_ARG...] (further
+arguments go to `fluidbed verify`, e.g. --set particles.seed=11 for another realisation).
 """
 import json
 import math
@@ -27,8 +28,8 @@ SCENARIOS = {"step-change", "steady-expansion", "regime", "rain-down", "fluidiza
 
 
 def main():
-    exe, out = sys.argv[1], sys.argv[2]
-    rc = subprocess.call([exe, "verify", "--suite", "quick", "--out", out])
+    exe, out, extra = sys.argv[1], sys.argv[2], sys.argv[3:]
+    rc = subprocess.call([exe, "verify", "--suite", "quick", "--out", out, *extra])
     if rc not in (0, 1):
         print(f"fluidbed verify exited {rc}: a case failed to run")
         return 1
