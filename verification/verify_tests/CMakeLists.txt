@@ -51,7 +51,7 @@ add_test(NAME "verify:paper-gold-rescore"
 add_test(NAME "verify:gold-stats"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/gold/test_stats.py)
 # The ensemble gold catches a biased physics (the glass column at a seed outside the gold's,
-# viscosity 5 % high) on every record whose PBM value moves beyond 1.5 critical differences.
+# viscosity 10 % high) on every record whose PBM value moves beyond 1.5 critical differences.
 add_test(NAME "verify:gold-catches-bias"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_gold_bias.py
                  $<TARGET_FILE:fluidbed> ${CMAKE_BINARY_DIR}/verify-gold-bias)
