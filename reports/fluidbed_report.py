@@ -201,6 +201,7 @@ def section_header(results, directory):
 
 def section_figures(results, directory, fig_dir):
     """The paper's Figs. 1-5 and the fluidization curves, each always written."""
+    others = rd.other_seed_directories(results, directory)
     directory = rd.seed_directory(results, directory)  # a --seeds run: its first realisation
     water = rd.load_theory(directory, "water-glass")
     air = rd.load_theory(directory, "alumina-air")
@@ -208,11 +209,11 @@ def section_figures(results, directory, fig_dir):
         ("fig1.png", "Fig. 1", "Water-glass steady-state voidage versus fluid velocity (log-log)",
          lambda p: rf.figure1(results, water, p)),
         ("fig2.png", "Fig. 2", "Water-glass transient bed height after the velocity step",
-         lambda p: rf.figure2(results, directory, p)),
+         lambda p: rf.figure2(results, directory, p, others)),
         ("fig3.png", "Fig. 3", "Alumina-air steady voidage versus gas velocity (error bars "
          "\u00b12 std)", lambda p: rf.figure3(results, air, p)),
         ("fig4.png", "Fig. 4", "Alumina-air transient height after the velocity change",
-         lambda p: rf.figure4(results, directory, air, p)),
+         lambda p: rf.figure4(results, directory, air, p, others)),
         ("fig5.png", "Fig. 5", "Dynamic (rain-down) shock speed versus excess velocity",
          lambda p: rf.figure5(results, air, p)),
         ("curves.png", "Fluidization curves", "Pressure drop versus inlet velocity, rising and "

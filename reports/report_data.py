@@ -160,6 +160,13 @@ def seed_directory(results, directory, seed=None):
     return os.path.join(directory, f"seed-{seed}")
 
 
+def other_seed_directories(results, directory):
+    """The suite folders of a --seeds run's realisations after the first (none otherwise)."""
+    if not is_ensemble(results):
+        return []
+    return [os.path.join(directory, f"seed-{s}") for s in (results.get("seeds") or [])[1:]]
+
+
 def _attach_first_realisation(results, directory):
     """A --seeds folder: the runs and each record's details of its first realisation (the
     figures' time series, velocities and spreads come from that one)."""

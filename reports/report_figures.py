@@ -173,7 +173,19 @@ def _slope_line(ax, ts, t0, slope, duration, color):
     return h0
 
 
-def _transient_from_records(ax, directory, cases):
+def _draw_other_heights(ax, others, case, color):
+    """The bed height of the case's other realisations (a --seeds run's other seed folders) as
+    thin lines; returns how many were drawn."""
+    n = 0
+    for other in others:
+        ts = rd.load_timeseries(other, case)
+        if ts is not None:
+            ax.plot(ts["t"], _mm(ts["bed_height"]), "-", color=color, lw=0.6, alpha=0.35)
+            n += 1
+    return n
+
+
+def _transient_from_records(ax, directory, cases, others=()):
     """Heights of cases with surface-speed records and their Eq. (7) lines; caption parts."""
     notes, slope_lines = [], []
     drawn = 0
@@ -185,6 +197,8 @@ def _transient_from_records(ax, directory, cases):
             continue
         drawn += 1
         _draw_height(ax, ts, color, case)
+        if _draw_other_heights(ax, others, case, color):
+            notes.append(f"{case}: thin lines, its other realisations")
         for r in records:
             details = r.get("details") or {}
             window = details.get("window") or [ts["t"][0], ts["t"][-1]]
@@ -211,11 +225,12 @@ def _transient_from_records(ax, directory, cases):
     return notes
 
 
-def figure2(results, directory, path):
-    """Water-glass bed height after the step, with the Eq. (7) slopes."""
+def figure2(results, directory, path, others=()):
+    """Water-glass bed height after the step, with the Eq. (7) slopes; `others`: the folders of
+    a --seeds run's other realisations, drawn as thin lines."""
     fig, ax = plt.subplots(figsize=FIG_SIZE)
     cases = surface_records(results, "water-glass")
-    notes = _transient_from_records(ax, directory, cases) if cases else []
+    notes = _transient_from_records(ax, directory, cases, others) if cases else []
     if not cases:
         _no_data(ax, "no data in this results folder\n(run fluidbed verify --suite quick "
                  "(glass-column) or --suite paper to produce it)")
@@ -234,13 +249,14 @@ def figure2(results, directory, path):
                    " No water-glass step-change records in this results folder.")
 
 
-def figure4(results, directory, theory, path):
-    """Alumina-air transient height: Eq. (7) records if any, else the regime runs from packed."""
+def figure4(results, directory, theory, path, others=()):
+    """Alumina-air transient height: Eq. (7) records if any, else the regime runs from packed;
+    `others` as in figure2."""
     fig, ax = plt.subplots(figsize=FIG_SIZE)
     cases = surface_records(results, "alumina-air")
     notes = []
     if cases:
-        notes = _transient_from_records(ax, directory, cases)
+        notes = _transient_from_records(ax, directory, cases, others)
         head = ("Solid: simulated bed height; faint: top-particle height; dashed: Eq. (7) "
                 "slope of each surface-speed record (its theory value).")
     else:
@@ -264,6 +280,8 @@ def figure4(results, directory, theory, path):
             drawn += 1
             color = f"C{i % 10}"
             _draw_height(ax, ts, color, case)
+            if _draw_other_heights(ax, others, case, color):
+                notes.append(f"{case}: thin lines, its other realisations")
             u = velocity if velocity is not None else ts["U_in"][0]
             if u_mf is not None:
                 slope = u - u_mf
