@@ -126,7 +126,8 @@ def realisations_text(results):
             "folders seed-<s>/): each record's verdict is the 95 % Student's t interval of its "
             "mean deviation from theory (pass inside the tolerance, fail outside, undecided "
             "across it), recomputed here from the realisations; the figures draw every "
-            "realisation and the mean's interval, their time series are the first seed's")
+            "realisation and the mean's interval, and Figs. 2 and 4 the first seed's bed heights with "
+            "the other seeds' as thin lines")
 
 
 def section_header(results, directory):
