@@ -91,9 +91,11 @@ def gold_path(suite, given):
 def write_gold(gold, given):
     """Writes a gold object to `given` or verification/gold/<suite>.json; returns the path."""
     path = gold_path(gold.get("suite"), given)
-    with open(path, "w", encoding="utf-8") as f:
+    tmp = path + ".tmp"  # whole or not at all: written, then renamed over the gold
+    with open(tmp, "w", encoding="utf-8") as f:
         json.dump(gold, f, indent=2, sort_keys=True)
         f.write("\n")
+    os.replace(tmp, path)
     return path
 
 
@@ -156,16 +158,15 @@ def one_seed_outcome(g, alpha):
     identical realisations decide as one; None where the record is not scored on a deviation
     (an outcome, a null value)."""
     devs = g["deviations"]
-    if not devs or any(d is None for d in devs) or len(devs) < 2:
+    if not devs or any(d is None for d in devs) or len(devs) < 2 or g["deviation_mean"] is None:
         return None
-    m, sd = stats.mean_sd(devs)
+    m, sd = g["deviation_mean"], g["deviation_sd"]
     kind, tol = g.get("error_kind"), g.get("tolerance")
     if sd == 0:  # identical realisations (a regime flag, a bracket): decided as one
         if kind == "upper-bound":
             return "pass" if m < 0 else "fail"
         return ("pass" if abs(m) <= tol else "fail") if _num(tol) else None
-    floor = SD_FLOOR * (tol if kind != "upper-bound" and _num(tol) and tol > 0 else max(abs(m), 1e-12))
-    h = stats.prediction_half_width(max(sd, floor), len(devs), alpha)
+    h = stats.prediction_half_width(max(sd, g["deviation_floor"]), len(devs), alpha)
     lo, hi = m - h, m + h
     if kind == "upper-bound":
         return "pass" if hi < 0 else ("fail" if lo >= 0 else "either")

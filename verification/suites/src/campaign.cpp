@@ -52,6 +52,19 @@ std::optional<double> deviation(const json& r) {
   return std::nullopt;  // outcome records: their pass flag
 }
 
+/// Writes a results file whole or not at all: to `path`.tmp, checked, then renamed over
+/// `path` (a reader never sees half a file; a full disk is an error naming the file).
+void write_results(const fs::path& path, const json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << '\n';
+    f.flush();
+    if (!f) throw std::runtime_error("fluidbed verify: could not write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
 }  // namespace
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
@@ -326,7 +339,7 @@ json gather_realisation(const CampaignOptions& o, const std::vector<CaseSpec>& c
            {"runs", runs}};
   if (o.suite == "trade") res["trade"] = trade_table(cases, by_name, failures);
   if (o.suite == "extremes") res["extremes"] = extremes;
-  std::ofstream(out / "results.json") << res.dump(2) << '\n';
+  write_results(out / "results.json", res);
   return res;
 }
 
@@ -368,7 +381,7 @@ json ensemble_results(const CampaignOptions& o,
            {"unexpected_outcomes", regressions},
            {"improvements", improvements},
            {"cases", records}};
-  std::ofstream(out_dir / "results.json") << res.dump(2) << '\n';
+  write_results(out_dir / "results.json", res);
   return res;
 }
 
